@@ -1,0 +1,285 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   squeeze-powerlaw: squeeze-flow force between rigid spheres in a power-law fluid.
+   SPDX-License-Identifier: GPL-2.0-or-later
+
+   Physics core, header-only and free of LAMMPS. Everything a force kernel calls is marked
+   SQUEEZE_FUNCTION, which becomes KOKKOS_INLINE_FUNCTION when Kokkos is present, so the CPU and
+   the Kokkos pair styles evaluate the same expressions.
+
+   Lubrication theory (Xu, Huang & Li 2002; Huang & Xu 2002) for spheres of radii R1, R2 with
+   minimum gap s0, approaching at speed V in a fluid with stress = K * shear_rate^n:
+
+     F = 2 pi K ((2n+1)/n)^n V^n B^(n+3) / s0^(2n+1) * f(n, c)                         (1)
+     f(n, c) = integral_0^1 t^(n+2) / (1 + c t^2)^(2n+1) dt,  c = B^2 / (R s0)        (2)
+     1/R = 1/(2 R1) + 1/(2 R2)                                                        (4)
+
+   With u = c t^2, x = c/(1+c), a = (n+3)/2 and b = (3n-1)/2, (2) is an incomplete beta function,
+     f = (1/2) c^-a B(x; a, b) = 2F1(2n+1, a; a+1; -c) / (n+3),
+   whose large-c expansion f = u^a [B(a,b)/2 + u^b H(u)], u = 1/c, has two power families that
+   swap dominance at n = 1/3 (b = 0, where a log term appears).
+------------------------------------------------------------------------- */
+
+#ifndef SQUEEZE_CORE_H
+#define SQUEEZE_CORE_H
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#if defined(KOKKOS_INLINE_FUNCTION)
+#define SQUEEZE_FUNCTION KOKKOS_INLINE_FUNCTION
+#else
+#define SQUEEZE_FUNCTION inline
+#endif
+
+namespace squeeze {
+
+static constexpr double PI = 3.14159265358979323846;    // pi
+static constexpr double TWO_PI = 6.28318530717958647693; // 2 pi
+
+SQUEEZE_FUNCTION double exponent_a(double n) { return 0.5 * (n + 3.0); }       // (n+3)/2
+SQUEEZE_FUNCTION double exponent_b(double n) { return 0.5 * (3.0 * n - 1.0); } // (3n-1)/2
+
+/* ----------------------------------------------------------------------
+   Closed forms of f, used as checks
+------------------------------------------------------------------------- */
+
+// f(0, c) = (1 - atan(sqrt c)/sqrt c) / c, with its Taylor series where the difference cancels
+SQUEEZE_FUNCTION double film_integral_n0(double c)
+{
+  if (c < 1e-3) {
+    // 1/3 - c/5 + c^2/7 - c^3/9 + c^4/11 - c^5/13: truncation below 1e-18 for c < 1e-3
+    return 1.0 / 3.0 + c * (-1.0 / 5.0 + c * (1.0 / 7.0 + c * (-1.0 / 9.0 + c * (1.0 / 11.0 - c / 13.0))));
+  }
+  const double r = std::sqrt(c);
+  return (1.0 - std::atan(r) / r) / c;
+}
+
+// f(1, c) = 1 / (4 (1+c)^2)
+SQUEEZE_FUNCTION double film_integral_n1(double c) { return 0.25 / ((1.0 + c) * (1.0 + c)); }
+
+/* ----------------------------------------------------------------------
+   Reference evaluator: relative accuracy about 1e-15 for n in [0, 3+], c in [1e-6, 1e15].
+
+   With s = ln(u) shifted by L = ln c, f = (1/2) int_0^inf exp(-a w) (1 + c e^-w)^-(2n+1) dw.
+   The integrand is positive (no cancellation) and analytic in the strip |Im w| < pi (its only
+   singularities sit at w = ln c +- i pi), so composite Gauss-Legendre on panels of width 1.5
+   converges like rho^-24 with rho = 5.4 per panel: far below rounding. Plain Gauss-Legendre in t
+   fails for large c because the integrand in t peaks near t = 1/sqrt(c); in w that peak is a
+   smooth bump of width O(1) at w = ln c. Host only: for checks, fits and the `exact` form.
+------------------------------------------------------------------------- */
+
+namespace detail {
+// 12-point Gauss-Legendre nodes (positive half) and weights on [-1, 1]
+static constexpr double GL12_X[6] = {0.1252334085114689154724414, 0.3678314989981801937526915,
+                                     0.5873179542866174472967024, 0.7699026741943046870368938,
+                                     0.9041172563704748566784659, 0.9815606342467192506905491};
+static constexpr double GL12_W[6] = {0.2491470458134027850005624, 0.2334925365383548087608499,
+                                     0.2031674267230659217490645, 0.1600783285433462263346525,
+                                     0.1069393259953184309602547, 0.0471753363865118271946160};
+}    // namespace detail
+
+inline double film_integral_reference(double n, double c)
+{
+  if (c == 0.0) return 1.0 / (n + 3.0);
+  const double a = exponent_a(n);
+  const double p = 2.0 * n + 1.0;
+  // The integrand is exp(-a w) beyond w = max(ln c, 0); stop where it is below 1e-20 of its peak.
+  const double w_end = std::fmax(std::log(c), 0.0) + 46.0 / a;
+  const double panel = 1.5;
+  const int panels = static_cast<int>(std::ceil(w_end / panel));
+  const double half = 0.5 * w_end / panels;
+  double sum = 0.0;
+  for (int k = 0; k < panels; ++k) {
+    const double mid = (2 * k + 1) * half;
+    double panel_sum = 0.0;
+    for (int j = 0; j < 6; ++j) {
+      for (int sgn = -1; sgn <= 1; sgn += 2) {
+        const double w = mid + sgn * half * detail::GL12_X[j];
+        panel_sum += detail::GL12_W[j] * std::exp(-a * w - p * std::log1p(c * std::exp(-w)));
+      }
+    }
+    sum += panel_sum * half;
+  }
+  return 0.5 * sum;
+}
+
+/* ----------------------------------------------------------------------
+   Fast forms of f(n, c): one row of coefficients per flow index n, from a coefficient file.
+
+   The papers' forms (Huang & Xu 2002), fitted by linear least squares, fair only on 2 <= c <= 400:
+     A5:  A1/c + A2/c^1.5 + A3/c^2 + A4/c^3 + A5/c^4
+     A4:  A1/c + A2/c^1.5 + A3/c^2 + A4/c^3
+     B3:  B1/c^2 + B2/(c^2 (1+c)^(2n-1)) + B3/(c^2 (1+c)^(2n))
+
+   OCTAVE (ours, the default), relative error below 1e-12 for every n in [0, 3] and c in
+   [1e-6, 1e12] (measured error per n is in the file's header). The run-time table holds a
+   degree-7 polynomial for each 1/16 of every octave of v = 1 + c. Its cell index is the
+   exponent and the top four mantissa bits of v, read off the bits of the double, so an
+   evaluation costs one add, a few integer operations and eight fused multiply-adds, with no
+   division, logarithm or power. Within a cell of width h at v, f is analytic with its nearest
+   singularity at v = 0 (c = -1), a distance >= 16 h away, which bounds the degree-7 truncation
+   error by about 1e-13. Working in v = 1 + c instead of c costs nothing in accuracy: f is smooth
+   at c = 0, so rounding 1 + c changes f by less than one ulp for c -> 0.
+   The coefficient file holds the compact representation the table is built from (squeeze_coeffs.h):
+     near field, c < 15: Chebyshev series on quarter octaves of v;
+     far field, c >= 15: f = u^a [P(u) + Q(u) L_b(u)], u = 1/c, L_b(u) = (u^b - 1)/b (= ln u at
+       b = 0), with P = B(a,b)/2 + H and Q = b H Chebyshev series in u on [0, 1/15]; both stay
+       finite through n = 1/3, which is how the log term there is carried without cancellation.
+   Beyond the table (c >= 2^48 - 1) the far field is evaluated directly: exact, but slower.
+------------------------------------------------------------------------- */
+
+enum class FormKind : int { EXACT = 0, A4 = 1, A5 = 2, B3 = 3, OCTAVE = 4 };
+
+namespace octave {
+static constexpr int CELLS_PER_OCTAVE = 16;    // top 4 mantissa bits
+static constexpr int CELL_DEGREE = 7;          // 8 coefficients: one 64-byte line per cell
+static constexpr int CELL_STRIDE = CELL_DEGREE + 1;
+static constexpr int OCTAVES = 48;             // v = 1 + c in [1, 2^48)
+static constexpr int CELLS = OCTAVES * CELLS_PER_OCTAVE;
+static constexpr double C_TABLE_END = 281474976710655.0;    // 2^48 - 1: last c in the table
+static constexpr int NEAR_PIECES = 16;                      // quarter octaves of v in [1, 16)
+static constexpr int NEAR_COEFFS = 16;                      // Chebyshev degree 15 per piece
+static constexpr int FAR_COEFFS = 11;                       // Chebyshev degree 10 in u
+static constexpr double FAR_C_MIN = 15.0;                   // far field for c >= 15 (v >= 16)
+static constexpr double FAR_U_MAX = 1.0 / 15.0;
+static constexpr int ROW_LENGTH = NEAR_PIECES * NEAR_COEFFS + 2 * FAR_COEFFS;    // file row
+}    // namespace octave
+
+// Everything a kernel needs to evaluate f for one n; plain data, filled once at set-up.
+struct FilmForm {
+  FormKind kind = FormKind::EXACT;
+  double n = 0.0;
+  double coeff[5] = {0, 0, 0, 0, 0};    // A1..A5 or B1..B3
+  double b3_power = 0.0;                // 2n - 1, for B3
+  // OCTAVE
+  const double *cells = nullptr;    // octave::CELLS * CELL_STRIDE run-time polynomials
+  double a = 0.0, b = 0.0;          // (n+3)/2, (3n-1)/2
+  double far_p[octave::FAR_COEFFS] = {};
+  double far_q[octave::FAR_COEFFS] = {};
+};
+
+// Chebyshev series sum_k coef[k] T_k(x), x in [-1, 1], by Clenshaw's recurrence
+SQUEEZE_FUNCTION double chebyshev_sum(const double *coef, int count, double x)
+{
+  double b1 = 0.0, b2 = 0.0;
+  for (int k = count - 1; k >= 1; --k) {
+    const double t = 2.0 * x * b1 - b2 + coef[k];
+    b2 = b1;
+    b1 = t;
+  }
+  return x * b1 - b2 + coef[0];
+}
+
+// far field f = u^a [P(u) + Q(u) L_b(u)], u = 1/c; exact where the series are (c >= 15)
+SQUEEZE_FUNCTION double octave_far_field(const FilmForm &form, double c)
+{
+  if (!(c < INFINITY)) return 0.0;
+  const double u = 1.0 / c;
+  const double x = 2.0 * u / octave::FAR_U_MAX - 1.0;
+  const double p = chebyshev_sum(form.far_p, octave::FAR_COEFFS, x);
+  const double q = chebyshev_sum(form.far_q, octave::FAR_COEFFS, x);
+  const double log_u = std::log(u);
+  const double l_b = (form.b == 0.0) ? log_u : std::expm1(form.b * log_u) / form.b;
+  return std::exp(form.a * log_u) * (p + q * l_b);
+}
+
+SQUEEZE_FUNCTION double octave_table(const FilmForm &form, double c)
+{
+  const double v = 1.0 + c;
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  // sign, 11 exponent bits and the top 4 mantissa bits: (octave << 4 | sixteenth) + 0x3FF0
+  const std::uint64_t cell = (bits >> 48) - 0x3FF0u;
+  if (cell >= static_cast<std::uint64_t>(octave::CELLS)) return octave_far_field(form, c);
+  // local coordinate in [-1, 1) from the remaining 48 mantissa bits, exactly
+  std::uint64_t frac_bits = (bits & 0x0000FFFFFFFFFFFFull) | 0x3FF0000000000000ull;
+  double frac;
+  std::memcpy(&frac, &frac_bits, sizeof frac);    // in [1, 1 + 1/16)
+  const double t = 32.0 * frac - 33.0;
+  const double *k = form.cells + cell * octave::CELL_STRIDE;
+  return k[0] + t * (k[1] + t * (k[2] + t * (k[3] + t * (k[4] + t * (k[5] + t * (k[6] + t * k[7]))))));
+}
+
+SQUEEZE_FUNCTION double paper_a5(const double *A, double c)
+{
+  const double x = 1.0 / c;
+  return x * (A[0] + A[1] * std::sqrt(x) + x * (A[2] + x * (A[3] + x * A[4])));
+}
+
+SQUEEZE_FUNCTION double paper_a4(const double *A, double c)
+{
+  const double x = 1.0 / c;
+  return x * (A[0] + A[1] * std::sqrt(x) + x * (A[2] + x * A[3]));
+}
+
+SQUEEZE_FUNCTION double paper_b3(const double *B, double power_2n_minus_1, double c)
+{
+  const double x = 1.0 / c;
+  const double y = std::pow(1.0 + c, -power_2n_minus_1);    // (1+c)^-(2n-1)
+  return x * x * (B[0] + y * (B[1] + B[2] / (1.0 + c)));
+}
+
+// f(n, c) by the form's kind. EXACT is host-only (see film_integral_reference).
+template <FormKind KIND> SQUEEZE_FUNCTION double film_integral(const FilmForm &form, double c)
+{
+  if (KIND == FormKind::OCTAVE) return octave_table(form, c);
+  if (KIND == FormKind::A5) return paper_a5(form.coeff, c);
+  if (KIND == FormKind::A4) return paper_a4(form.coeff, c);
+  if (KIND == FormKind::B3) return paper_b3(form.coeff, form.b3_power, c);
+  return 0.0;
+}
+
+inline double film_integral(const FilmForm &form, double c)
+{
+  switch (form.kind) {
+    case FormKind::OCTAVE: return film_integral<FormKind::OCTAVE>(form, c);
+    case FormKind::A5: return film_integral<FormKind::A5>(form, c);
+    case FormKind::A4: return film_integral<FormKind::A4>(form, c);
+    case FormKind::B3: return film_integral<FormKind::B3>(form, c);
+    case FormKind::EXACT: break;
+  }
+  return film_integral_reference(form.n, c);
+}
+
+/* ----------------------------------------------------------------------
+   Force of eq. (1)
+------------------------------------------------------------------------- */
+
+// 2 pi K ((2n+1)/n)^n; ((2n+1)/n)^n = exp(n (log1p(2n) - log n)) -> 1 as n -> 0, no 1/n overflow
+SQUEEZE_FUNCTION double force_prefactor(double K, double n)
+{
+  if (n == 0.0) return TWO_PI * K;
+  return TWO_PI * K * std::exp(n * (std::log1p(2.0 * n) - std::log(n)));
+}
+
+// c = B^2 / (R s0)
+SQUEEZE_FUNCTION double film_parameter(double B, double R, double s0) { return (B / R) * (B / s0); }
+
+// V^n B^(n+3) / s0^(2n+1), written as (V w / s0)^n w B^2 with w = B / s0 so that SI inputs for
+// micron particles (B^(n+3) ~ 1e-36, s0^(2n+1) ~ 1e-63) stay in range, with one pow.
+// Below vreg the speed law is linear, matched at vreg: V^n -> V vreg^(n-1), so that the damping
+// dF/dV stays finite as V -> 0 for n < 1 (vreg = 0: the plain power law).
+SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, double B, double s0)
+{
+  const double w = B / s0;
+  const double v_law = speed < vreg ? vreg : speed;
+  double g = std::pow(v_law * w / s0, n) * w * (B * B);
+  if (!(g < INFINITY) || (g == 0.0 && speed > 0.0)) {
+    // over- or underflow of an intermediate: the same product in logarithms
+    g = std::exp(n * (std::log(v_law) + std::log(w) - std::log(s0)) + std::log(w) + 2.0 * std::log(B));
+  }
+  return speed < vreg ? g * (speed / vreg) : g;
+}
+
+// Magnitude of the squeeze force (1) for approach speed `speed` >= 0:
+// prefactor = force_prefactor(K, n), f = f(n, c) with c = film_parameter(B, R, s0)
+SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, double vreg, double n,
+                                      double B, double s0)
+{
+  return prefactor * f * geometric_factor(speed, vreg, n, B, s0);
+}
+
+}    // namespace squeeze
+
+#endif
