@@ -1,0 +1,575 @@
+/* ----------------------------------------------------------------------
+   squeeze-powerlaw: pair style squeeze/powerlaw.
+   SPDX-License-Identifier: GPL-2.0-or-later
+
+   The physics is in squeeze_core.h and squeeze_pair.h; this file parses commands, hoists the
+   per-type-pair constants into squeeze::PairParams (init_one), dispatches once per compute() to a
+   loop templated on the evaluation form, the virial flag and newton, and handles restart and
+   data files. Exceptions from the coefficient-file reader become LAMMPS errors here.
+------------------------------------------------------------------------- */
+
+#include "pair_squeeze_powerlaw.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "squeeze_compat.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+#ifndef SQUEEZE_POTENTIALS_DIR
+#define SQUEEZE_POTENTIALS_DIR ""
+#endif
+
+using namespace LAMMPS_NS;
+using squeeze::FilmMode;
+using squeeze::FormKind;
+
+static constexpr const char *DEFAULT_FILE = "squeeze-default.sqz";       // OCTAVE, n = 0:3:0.05
+static constexpr const char *PAPER_A5_FILE = "squeeze-paper-A5.sqz";     // A5, n = 0:1.5:0.1
+
+/* ---------------------------------------------------------------------- */
+
+PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
+    Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
+    gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
+    maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0)
+{
+  single_enable = 1;
+  restartinfo = 1;
+  writedata = 1;
+  reinitflag = 1;    // fix adapt of K and n
+}
+
+PairSqueezePowerlaw::~PairSqueezePowerlaw()
+{
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(K);
+    memory->destroy(nflow);
+    memory->destroy(gapcut);
+    memory->destroy(smin_in);
+    memory->destroy(vreg_in);
+    memory->destroy(film_value);
+    memory->destroy(film_mode);
+    delete[] maxrad;
+  }
+}
+
+void PairSqueezePowerlaw::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(K, n + 1, n + 1, "pair:K");
+  memory->create(nflow, n + 1, n + 1, "pair:n");
+  memory->create(gapcut, n + 1, n + 1, "pair:gapcut");
+  memory->create(smin_in, n + 1, n + 1, "pair:smin");
+  memory->create(vreg_in, n + 1, n + 1, "pair:vreg");
+  memory->create(film_value, n + 1, n + 1, "pair:film_value");
+  memory->create(film_mode, n + 1, n + 1, "pair:film_mode");
+  maxrad = new double[n + 1];
+  for (int i = 0; i <= n; i++) maxrad[i] = 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   compute: one dispatch to the templated loop
+------------------------------------------------------------------------- */
+
+void PairSqueezePowerlaw::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  if (neighbor->ago == 0) check_radii_against_cutoff();
+
+  const bool newton = force->newton_pair != 0;
+#define SQUEEZE_DISPATCH(KIND)                          \
+  if (evflag) {                                         \
+    if (newton) eval<KIND, 1, 1>();                     \
+    else eval<KIND, 1, 0>();                            \
+  } else {                                              \
+    if (newton) eval<KIND, 0, 1>();                     \
+    else eval<KIND, 0, 0>();                            \
+  }
+  switch (kind) {
+    case FormKind::OCTAVE: SQUEEZE_DISPATCH(FormKind::OCTAVE); break;
+    case FormKind::A5: SQUEEZE_DISPATCH(FormKind::A5); break;
+    case FormKind::A4: SQUEEZE_DISPATCH(FormKind::A4); break;
+    case FormKind::B3: SQUEEZE_DISPATCH(FormKind::B3); break;
+    case FormKind::EXACT: SQUEEZE_DISPATCH(FormKind::EXACT); break;
+  }
+#undef SQUEEZE_DISPATCH
+
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+template <FormKind KIND, int EVFLAG, int NEWTON_PAIR> void PairSqueezePowerlaw::eval()
+{
+  const double *const *const x = atom->x;
+  const double *const *const v = atom->v;
+  double *const *const f = atom->f;
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int inum = list->inum;
+  const int *const ilist = list->ilist;
+  const int *const numneigh = list->numneigh;
+  int *const *const firstneigh = list->firstneigh;
+  const squeeze::PairParams *const par = params.data();
+  const int stride = atom_ntypes + 1;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
+    const double vxtmp = v[i][0], vytmp = v[i][1], vztmp = v[i][2];
+    const double radi = radius[i];
+    const squeeze::PairParams *const row = par + type[i] * stride;
+    const int *const jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    double fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double delx = xtmp - x[j][0];
+      const double dely = ytmp - x[j][1];
+      const double delz = ztmp - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const squeeze::PairParams &p = row[type[j]];
+      const double radj = radius[j];
+      const double reach = radi + radj + p.gapcut;
+      if (rsq > reach * reach) continue;
+
+      const double dvdx = (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
+      const double fpair = squeeze::pair_fpair<KIND>(p, std::sqrt(rsq), radi, radj, dvdx);
+      const double fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
+      fxtmp += fx;
+      fytmp += fy;
+      fztmp += fz;
+      if (NEWTON_PAIR || j < nlocal) {
+        f[j][0] -= fx;
+        f[j][1] -= fy;
+        f[j][2] -= fz;
+      }
+      if (EVFLAG) ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fx, fy, fz, delx, dely, delz);
+    }
+    f[i][0] += fxtmp;
+    f[i][1] += fytmp;
+    f[i][2] += fztmp;
+  }
+}
+
+// The neighbour cutoff holds for radii up to maxrad[type] (set at init). A particle that grew
+// beyond it could miss partners: stop rather than lose forces silently.
+void PairSqueezePowerlaw::check_radii_against_cutoff()
+{
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (radius[i] > maxrad[type[i]])
+      error->one(FLERR,
+                 "pair squeeze/powerlaw: atom {} of type {} has radius {}, above the radius {} that the "
+                 "neighbour cutoff was set for at the start of the run; end the run (the next run "
+                 "recomputes the cutoff from the radii present)",
+                 atom->tag[i], type[i], radius[i], maxrad[type[i]]);
+}
+
+/* ----------------------------------------------------------------------
+   pair_style squeeze/powerlaw [coeffs FILE] [form NAME]
+------------------------------------------------------------------------- */
+
+void PairSqueezePowerlaw::settings(int narg, char **arg)
+{
+  coeff_request.clear();
+  form_given = false;
+  kind = FormKind::OCTAVE;
+  int iarg = 0;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg) error->all(FLERR, "pair_style squeeze/powerlaw: keyword {} needs a value", key);
+    if (key == "coeffs") {
+      coeff_request = arg[iarg + 1];
+    } else if (key == "form") {
+      std::string failure;
+      try {
+        kind = squeeze::parse_form_name(arg[iarg + 1]);
+      } catch (std::exception &e) {
+        failure = e.what();
+      }
+      if (!failure.empty()) error->all(FLERR, "pair_style squeeze/powerlaw: form: {}", failure);
+      form_given = true;
+    } else {
+      error->all(FLERR, "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE or form NAME", key);
+    }
+    iarg += 2;
+  }
+  read_coefficients();
+}
+
+// Resolves and reads the coefficient file on every rank (files are small).
+void PairSqueezePowerlaw::read_coefficients()
+{
+  stores.clear();
+  file = squeeze::CoeffFile();
+  coeff_path.clear();
+  if (form_given && kind == FormKind::EXACT) return;    // reference evaluator: no file
+
+  std::string name = coeff_request;
+  if (name.empty()) {
+    if (!form_given || kind == FormKind::OCTAVE) name = DEFAULT_FILE;
+    else if (kind == FormKind::A5) name = PAPER_A5_FILE;
+    else
+      error->all(FLERR,
+                 "pair_style squeeze/powerlaw: no coefficient file ships with form {}; give coeffs FILE "
+                 "(made by: squeeze-fit fit --form {} --n N -o FILE)",
+                 squeeze::form_name(kind), squeeze::form_name(kind));
+  }
+  std::string path = utils::get_potential_file_path(name);
+  if (path.empty()) {
+    const std::string shipped = std::string(SQUEEZE_POTENTIALS_DIR) + "/" + name;
+    if (std::string(SQUEEZE_POTENTIALS_DIR).size() && std::ifstream(shipped).good()) path = shipped;
+  }
+  if (path.empty())
+    error->all(FLERR,
+               "pair_style squeeze/powerlaw: coefficient file {} not found (looked in the working "
+               "directory, in $LAMMPS_POTENTIALS and in {})",
+               name, SQUEEZE_POTENTIALS_DIR);
+  std::string failure;
+  try {
+    file = squeeze::read_coeff_file(path);
+  } catch (std::exception &e) {
+    failure = e.what();
+  }
+  if (!failure.empty()) error->all(FLERR, "pair_style squeeze/powerlaw: {}", failure);
+  if (form_given && kind != file.form)
+    error->all(FLERR, "pair_style squeeze/powerlaw: form {} requested, but coefficient file {} holds form {}",
+               squeeze::form_name(kind), path, squeeze::form_name(file.form));
+  kind = file.form;
+  coeff_path = path;
+}
+
+// The evaluator for flow index n, built once per n and kept while the settings stand.
+const squeeze::FilmForm &PairSqueezePowerlaw::film_form_for(double n)
+{
+  for (const auto &s : stores)
+    if (std::fabs(s->form.n - n) <= squeeze::N_MATCH_TOLERANCE) return s->form;
+  const squeeze::CoeffEntry *entry = nullptr;
+  if (kind != FormKind::EXACT) {
+    entry = file.find(n);
+    if (!entry)
+      error->all(FLERR,
+                 "pair_coeff squeeze/powerlaw: flow index n = {} is not in coefficient file {} "
+                 "(nearest n: {}); add it with: {}",
+                 n, coeff_path, file.nearest_n(n), squeeze::fit_command_hint(n, kind));
+  }
+  std::string failure;
+  try {
+    stores.emplace_back(new squeeze::FilmFormStore(entry ? squeeze::make_film_form(kind, *entry)
+                                                         : squeeze::make_exact_form(n)));
+  } catch (std::exception &e) {
+    failure = e.what();
+  }
+  if (!failure.empty()) error->all(FLERR, "pair_coeff squeeze/powerlaw: {}", failure);
+  return stores.back()->form;
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J K n gapcut [film immersed | film radius B | film ratio x] [smin S] [vreg V]
+------------------------------------------------------------------------- */
+
+void PairSqueezePowerlaw::coeff(int narg, char **arg)
+{
+  if (narg < 5)
+    error->all(FLERR,
+               "pair_coeff squeeze/powerlaw: expected I J K n gapcut [film immersed | film radius B | "
+               "film ratio x] [smin S] [vreg V], got {} arguments",
+               narg);
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  const double K_one = utils::numeric(FLERR, arg[2], false, lmp);
+  const double n_one = utils::numeric(FLERR, arg[3], false, lmp);
+  const double gapcut_one = utils::numeric(FLERR, arg[4], false, lmp);
+  if (!(K_one >= 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: consistency K must be >= 0, got {}", K_one);
+  if (!(n_one >= 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: flow index n must be >= 0, got {}", n_one);
+  if (!(gapcut_one > 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: gapcut must be > 0, got {}", gapcut_one);
+
+  int mode = static_cast<int>(FilmMode::IMMERSED);
+  double fvalue = 0.0, smin_one = -1.0, vreg_one = -1.0;    // -1: default
+  int iarg = 5;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (key == "film") {
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "pair_coeff squeeze/powerlaw: film needs immersed, radius B or ratio x");
+      const std::string how = arg[iarg + 1];
+      if (how == "immersed") {
+        mode = static_cast<int>(FilmMode::IMMERSED);
+        iarg += 2;
+      } else if (how == "radius" || how == "ratio") {
+        if (iarg + 2 >= narg) error->all(FLERR, "pair_coeff squeeze/powerlaw: film {} needs a value", how);
+        fvalue = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+        if (!(fvalue > 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: film {} must be > 0, got {}", how, fvalue);
+        mode = static_cast<int>(how == "radius" ? FilmMode::RADIUS : FilmMode::RATIO);
+        iarg += 3;
+      } else {
+        error->all(FLERR, "pair_coeff squeeze/powerlaw: film {}: expected immersed, radius B or ratio x", how);
+      }
+    } else if (key == "smin") {
+      if (iarg + 1 >= narg) error->all(FLERR, "pair_coeff squeeze/powerlaw: smin needs a value");
+      smin_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(smin_one >= 0.0 && smin_one <= gapcut_one))
+        error->all(FLERR, "pair_coeff squeeze/powerlaw: smin must be in [0, gapcut = {}], got {}", gapcut_one, smin_one);
+      iarg += 2;
+    } else if (key == "vreg") {
+      if (iarg + 1 >= narg) error->all(FLERR, "pair_coeff squeeze/powerlaw: vreg needs a value");
+      vreg_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(vreg_one >= 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: vreg must be >= 0, got {}", vreg_one);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "pair_coeff squeeze/powerlaw: unknown keyword {}, expected film, smin or vreg", key);
+    }
+  }
+
+  film_form_for(n_one);    // n must be in the file: fail here, at the command that names it
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = MAX(jlo, i); j <= jhi; j++) {
+      K[i][j] = K_one;
+      nflow[i][j] = n_one;
+      gapcut[i][j] = gapcut_one;
+      smin_in[i][j] = smin_one;
+      vreg_in[i][j] = vreg_one;
+      film_mode[i][j] = mode;
+      film_value[i][j] = fvalue;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients");
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairSqueezePowerlaw::init_style()
+{
+  if (!atom->radius_flag)
+    error->all(FLERR, "pair squeeze/powerlaw requires atom attribute radius (atom_style sphere), atom style {} has none",
+               atom->atom_style);
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "pair squeeze/powerlaw requires ghost atoms to carry velocities: add 'comm_modify vel yes'");
+
+  squeeze_compat::request_half_list(this, neighbor, instance_me);
+
+  // largest radius per type, now and as announced by fix pour / fix deposit (particles to come);
+  // recomputed at every init (run, minimize), checked at every reneighbouring
+  const int nt = atom->ntypes;
+  std::vector<double> local(nt + 1, 0.0);
+  for (auto *fix : squeeze_compat::fixes_by_style(modify, "^(pour|deposit)")) {
+    for (int t = 1; t <= nt; t++) {
+      int itype = t;
+      auto *r = static_cast<double *>(fix->extract("radius", itype));
+      if (r) local[t] = MAX(local[t], *r);
+    }
+  }
+  for (int i = 0; i < atom->nlocal; i++) local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
+  MPI_Allreduce(&local[1], &maxrad[1], nt, MPI_DOUBLE, MPI_MAX, world);
+
+  atom_ntypes = nt;
+  params.assign(static_cast<std::size_t>(nt + 1) * (nt + 1), squeeze::PairParams());
+}
+
+double PairSqueezePowerlaw::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0)
+    error->all(FLERR,
+               "pair_coeff squeeze/powerlaw: no coefficients for type pair {} {}; set every pair "
+               "(e.g. pair_coeff * * K n gapcut): K and n of unlike pairs are not mixed",
+               i, j);
+
+  squeeze::PairParams p;
+  p.n = nflow[i][j];
+  p.prefactor = squeeze::force_prefactor(K[i][j], p.n);
+  p.gapcut = gapcut[i][j];
+  p.smin = smin_in[i][j] >= 0.0 ? smin_in[i][j] : SMIN_DEFAULT_FRACTION * gapcut[i][j];
+  if (vreg_in[i][j] >= 0.0) p.vreg = vreg_in[i][j];
+  else p.vreg = (p.n < 1.0) ? VREG_DEFAULT_FRACTION * gapcut[i][j] / update->dt : 0.0;
+  switch (static_cast<FilmMode>(film_mode[i][j])) {
+    case FilmMode::IMMERSED: p.film_abs = 0.0; p.film_rel = 1.0; break;
+    case FilmMode::RADIUS: p.film_abs = film_value[i][j]; p.film_rel = 0.0; break;
+    case FilmMode::RATIO: p.film_abs = 0.0; p.film_rel = film_value[i][j]; break;
+  }
+  p.form = film_form_for(p.n);
+  params[i * (atom_ntypes + 1) + j] = p;
+  params[j * (atom_ntypes + 1) + i] = p;
+
+  K[j][i] = K[i][j];
+  nflow[j][i] = nflow[i][j];
+  gapcut[j][i] = gapcut[i][j];
+  return maxrad[i] + maxrad[j] + gapcut[i][j];
+}
+
+/* ----------------------------------------------------------------------
+   single pair for compute pair/local: F_i = fforce * (x_i - x_j), no energy
+------------------------------------------------------------------------- */
+
+double PairSqueezePowerlaw::single(int i, int j, int itype, int jtype, double rsq, double /*factor_coul*/,
+                                   double /*factor_lj*/, double &fforce)
+{
+  fforce = 0.0;
+  const squeeze::PairParams &p = params[itype * (atom_ntypes + 1) + jtype];
+  const double radi = atom->radius[i], radj = atom->radius[j];
+  const double reach = radi + radj + p.gapcut;
+  if (rsq > reach * reach) return 0.0;
+  double **x = atom->x, **v = atom->v;
+  double dvdx = 0.0;
+  for (int d = 0; d < 3; d++) dvdx += (v[i][d] - v[j][d]) * (x[i][d] - x[j][d]);
+  const double r = std::sqrt(rsq);
+  switch (kind) {
+    case FormKind::OCTAVE: fforce = squeeze::pair_fpair<FormKind::OCTAVE>(p, r, radi, radj, dvdx); break;
+    case FormKind::A5: fforce = squeeze::pair_fpair<FormKind::A5>(p, r, radi, radj, dvdx); break;
+    case FormKind::A4: fforce = squeeze::pair_fpair<FormKind::A4>(p, r, radi, radj, dvdx); break;
+    case FormKind::B3: fforce = squeeze::pair_fpair<FormKind::B3>(p, r, radi, radj, dvdx); break;
+    case FormKind::EXACT: fforce = squeeze::pair_fpair<FormKind::EXACT>(p, r, radi, radj, dvdx); break;
+  }
+  return 0.0;
+}
+
+void *PairSqueezePowerlaw::extract(const char *str, int &dim)
+{
+  dim = 2;
+  if (strcmp(str, "K") == 0) return (void *) K;
+  if (strcmp(str, "n") == 0) return (void *) nflow;
+  return nullptr;
+}
+
+/* ----------------------------------------------------------------------
+   restart: settings (file name as given, form) and per-pair coefficients; the file is re-read
+------------------------------------------------------------------------- */
+
+void PairSqueezePowerlaw::write_restart_settings(FILE *fp)
+{
+  const int len = static_cast<int>(coeff_request.size());
+  const int given = form_given ? 1 : 0;
+  const int k = static_cast<int>(kind);
+  fwrite(&len, sizeof(int), 1, fp);
+  fwrite(coeff_request.data(), sizeof(char), len, fp);
+  fwrite(&given, sizeof(int), 1, fp);
+  fwrite(&k, sizeof(int), 1, fp);
+}
+
+void PairSqueezePowerlaw::read_restart_settings(FILE *fp)
+{
+  int len = 0, given = 0, k = 0;
+  std::vector<char> buf;
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &len, sizeof(int), 1, fp, nullptr, error);
+    buf.resize(len + 1, '\0');
+    utils::sfread(FLERR, buf.data(), sizeof(char), len, fp, nullptr, error);
+    utils::sfread(FLERR, &given, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &k, sizeof(int), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&len, 1, MPI_INT, 0, world);
+  buf.resize(len + 1, '\0');
+  MPI_Bcast(buf.data(), len + 1, MPI_CHAR, 0, world);
+  MPI_Bcast(&given, 1, MPI_INT, 0, world);
+  MPI_Bcast(&k, 1, MPI_INT, 0, world);
+  coeff_request.assign(buf.data(), len);
+  form_given = given != 0;
+  kind = static_cast<FormKind>(k);
+  read_coefficients();
+}
+
+void PairSqueezePowerlaw::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) {
+        const double row[6] = {K[i][j], nflow[i][j], gapcut[i][j], smin_in[i][j], vreg_in[i][j], film_value[i][j]};
+        fwrite(row, sizeof(double), 6, fp);
+        fwrite(&film_mode[i][j], sizeof(int), 1, fp);
+      }
+    }
+  }
+}
+
+void PairSqueezePowerlaw::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        double row[6];
+        if (me == 0) {
+          utils::sfread(FLERR, row, sizeof(double), 6, fp, nullptr, error);
+          utils::sfread(FLERR, &film_mode[i][j], sizeof(int), 1, fp, nullptr, error);
+        }
+        MPI_Bcast(row, 6, MPI_DOUBLE, 0, world);
+        MPI_Bcast(&film_mode[i][j], 1, MPI_INT, 0, world);
+        K[i][j] = row[0];
+        nflow[i][j] = row[1];
+        gapcut[i][j] = row[2];
+        smin_in[i][j] = row[3];
+        vreg_in[i][j] = row[4];
+        film_value[i][j] = row[5];
+      }
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   data files: the pair_coeff arguments after I J, defaults left out
+------------------------------------------------------------------------- */
+
+std::string PairSqueezePowerlaw::pair_coeff_line(int i, int j) const
+{
+  std::string line = fmt::format("{:.17g} {:.17g} {:.17g}", K[i][j], nflow[i][j], gapcut[i][j]);
+  switch (static_cast<FilmMode>(film_mode[i][j])) {
+    case FilmMode::IMMERSED: break;
+    case FilmMode::RADIUS: line += fmt::format(" film radius {:.17g}", film_value[i][j]); break;
+    case FilmMode::RATIO: line += fmt::format(" film ratio {:.17g}", film_value[i][j]); break;
+  }
+  if (smin_in[i][j] >= 0.0) line += fmt::format(" smin {:.17g}", smin_in[i][j]);
+  if (vreg_in[i][j] >= 0.0) line += fmt::format(" vreg {:.17g}", vreg_in[i][j]);
+  return line;
+}
+
+void PairSqueezePowerlaw::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++) fmt::print(fp, "{} {}\n", i, pair_coeff_line(i, i));
+}
+
+void PairSqueezePowerlaw::write_data_all(FILE *fp)
+{
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) fmt::print(fp, "{} {} {}\n", i, j, pair_coeff_line(i, j));
+}
+
+double PairSqueezePowerlaw::memory_usage()
+{
+  double bytes = Pair::memory_usage();
+  bytes += static_cast<double>(params.size()) * sizeof(squeeze::PairParams);
+  for (const auto &s : stores) bytes += static_cast<double>(s->cells.size()) * sizeof(double);
+  return bytes;
+}

@@ -1,0 +1,86 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   squeeze-powerlaw: pair style squeeze/powerlaw, the squeeze-flow (lubrication) force between
+   spheres in a power-law fluid. Thin LAMMPS glue over squeeze_core.h / squeeze_pair.h (physics)
+   and squeeze_coeffs.h (coefficient files).
+   SPDX-License-Identifier: GPL-2.0-or-later
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(squeeze/powerlaw,PairSqueezePowerlaw);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_SQUEEZE_POWERLAW_H
+#define LMP_PAIR_SQUEEZE_POWERLAW_H
+
+#include "pair.h"
+#include "squeeze_coeffs.h"
+#include "squeeze_pair.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairSqueezePowerlaw : public Pair {
+ public:
+  PairSqueezePowerlaw(class LAMMPS *);
+  ~PairSqueezePowerlaw() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  void write_data(FILE *) override;
+  void write_data_all(FILE *) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  void *extract(const char *, int &) override;
+  double memory_usage() override;
+
+  // read access for tests and the Kokkos style
+  const squeeze::PairParams &pair_params(int i, int j) const { return params[i * (atom_ntypes + 1) + j]; }
+  squeeze::FormKind form_kind() const { return kind; }
+
+  // vreg for n < 1 when pair_coeff gives none: VREG_DEFAULT_FRACTION * gapcut / dt, the speed that
+  // moves a gap by that fraction of gapcut in one time step (issue 4 revisits the default).
+  static constexpr double VREG_DEFAULT_FRACTION = 1e-3;
+  // smin when pair_coeff gives none: this fraction of gapcut
+  static constexpr double SMIN_DEFAULT_FRACTION = 1e-6;
+
+ protected:
+  // settings: where the coefficients come from
+  std::string coeff_request;    // file name as given (empty: the shipped default for the form)
+  std::string coeff_path;       // resolved path that was read (empty for form exact)
+  bool form_given;              // a form keyword was given
+  squeeze::FormKind kind;       // form evaluated: the file's, or EXACT
+  squeeze::CoeffFile file;      // all entries of the file (small), to resolve pair_coeff n values
+  std::vector<std::unique_ptr<squeeze::FilmFormStore>> stores;    // one per n in use
+
+  // per type pair, as given by pair_coeff (restart and data files carry these)
+  double **K, **nflow, **gapcut, **smin_in, **vreg_in, **film_value;
+  int **film_mode;
+  double *maxrad;     // per type: largest radius now or announced by fix pour/deposit
+  double cut_max_gap;
+
+  // per type pair, derived in init_one: what the kernel reads, row-major (ntypes+1)^2
+  std::vector<squeeze::PairParams> params;
+  int atom_ntypes;
+
+  void allocate();
+  void read_coefficients();
+  const squeeze::FilmForm &film_form_for(double n);
+  std::string pair_coeff_line(int i, int j) const;
+  void check_radii_against_cutoff();
+  template <squeeze::FormKind KIND, int EVFLAG, int NEWTON_PAIR> void eval();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,70 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   squeeze-powerlaw: the LAMMPS API differences between the releases we build against, in one place.
+   SPDX-License-Identifier: GPL-2.0-or-later
+
+   Supported: LAMMPS 29 Sep 2021 (Debian bookworm's release) and the 2025/2026 releases.
+   How we tell them apart: lammps.h defines LAMMPS_VERSION_NUMBER (YYYYMMDD) in the releases that
+   have the refactored neighbour requests (Neighbor::add_request, NeighConst) and
+   Modify::get_fix_by_style; 29 Sep 2021 defines neither the macro nor those functions.
+
+   Differences handled here:
+   - neighbour list request: 2021 `int i = neighbor->request(this, instance_me)` plus fields of
+     `neighbor->requests[i]`; newer `neighbor->add_request(this, flags)`.
+   - finding fixes by style: 2021 `modify->find_fix_by_style()` (an index); newer
+     `modify->get_fix_by_style()` (a vector of Fix pointers).
+   The rest of the Pair API the style uses (error->all with fmt arguments, utils::numeric,
+   utils::get_potential_file_path, ev_tally_xyz, single, extract, restart and data hooks) is the
+   same in both.
+------------------------------------------------------------------------- */
+
+#ifndef SQUEEZE_COMPAT_H
+#define SQUEEZE_COMPAT_H
+
+#include "fix.h"
+#include "lammps.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "pair.h"
+#include "utils.h"
+
+#include <string>
+#include <vector>
+
+#if defined(LAMMPS_VERSION_NUMBER)
+#define SQUEEZE_LAMMPS_NEW_API 1
+#else
+#define SQUEEZE_LAMMPS_NEW_API 0
+#include "neigh_request.h"
+#endif
+
+namespace squeeze_compat {
+
+// A plain half neighbour list (newton on/off as set), with the pair's per-type cutoffs. We do
+// not use a size list: those keep a pair only within r < R1 + R2 + skin, which would drop pairs
+// whose gap lies between skin and gapcut.
+inline void request_half_list(LAMMPS_NS::Pair *pair, LAMMPS_NS::Neighbor *neighbor, int instance_me)
+{
+#if SQUEEZE_LAMMPS_NEW_API
+  (void) instance_me;
+  neighbor->add_request(pair);
+#else
+  neighbor->request(pair, instance_me);
+#endif
+}
+
+// All fixes whose style matches the regular expression (LAMMPS's utils::strmatch syntax).
+inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify, const std::string &style)
+{
+#if SQUEEZE_LAMMPS_NEW_API
+  return modify->get_fix_by_style(style);
+#else
+  std::vector<LAMMPS_NS::Fix *> found;
+  for (int i = 0; i < modify->nfix; ++i)
+    if (LAMMPS_NS::utils::strmatch(modify->fix[i]->style, style)) found.push_back(modify->fix[i]);
+  return found;
+#endif
+}
+
+}    // namespace squeeze_compat
+
+#endif
