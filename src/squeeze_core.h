@@ -44,12 +44,14 @@ SQUEEZE_FUNCTION double exponent_b(double n) { return 0.5 * (3.0 * n - 1.0); } /
    Closed forms of f, used as checks
 ------------------------------------------------------------------------- */
 
-// f(0, c) = (1 - atan(sqrt c)/sqrt c) / c, with its Taylor series where the difference cancels
+// f(0, c) = (1 - atan(sqrt c)/sqrt c) / c; below c = 1/2, where 1 - atan(r)/r cancels, its
+// series sum_k (-c)^k / (2k+3) instead (55 terms reach rounding at c = 1/2)
 SQUEEZE_FUNCTION double film_integral_n0(double c)
 {
-  if (c < 1e-3) {
-    // 1/3 - c/5 + c^2/7 - c^3/9 + c^4/11 - c^5/13: truncation below 1e-18 for c < 1e-3
-    return 1.0 / 3.0 + c * (-1.0 / 5.0 + c * (1.0 / 7.0 + c * (-1.0 / 9.0 + c * (1.0 / 11.0 - c / 13.0))));
+  if (c < 0.5) {
+    double sum = 0.0, power = 1.0;
+    for (int k = 0; k < 56; ++k, power *= -c) sum += power / (2 * k + 3);
+    return sum;
   }
   const double r = std::sqrt(c);
   return (1.0 - std::atan(r) / r) / c;
@@ -114,30 +116,32 @@ inline double film_integral_reference(double n, double c)
 
    OCTAVE (ours, the default), relative error below 1e-12 for every n in [0, 3] and c in
    [1e-6, 1e12] (measured error per n is in the file's header). The run-time table holds a
-   degree-7 polynomial for each 1/16 of every octave of v = 1 + c. Its cell index is the
-   exponent and the top four mantissa bits of v, read off the bits of the double, so an
+   degree-7 polynomial for each 1/32 of every octave of v = 1 + c. Its cell index is the
+   exponent and the top five mantissa bits of v, read off the bits of the double, so an
    evaluation costs one add, a few integer operations and eight fused multiply-adds, with no
    division, logarithm or power. Within a cell of width h at v, f is analytic with its nearest
-   singularity at v = 0 (c = -1), a distance >= 16 h away, which bounds the degree-7 truncation
-   error by about 1e-13. Working in v = 1 + c instead of c costs nothing in accuracy: f is smooth
+   singularity at v = 0 (c = -1), a distance >= 32 h away; there f has a pole of order 2n, the
+   worst case (n = 3) bounds the degree-7 truncation error by about 1e-13 (16 cells per octave:
+   5e-12, measured). Working in v = 1 + c instead of c costs nothing in accuracy: f is smooth
    at c = 0, so rounding 1 + c changes f by less than one ulp for c -> 0.
    The coefficient file holds the compact representation the table is built from (squeeze_coeffs.h):
      near field, c < 15: Chebyshev series on quarter octaves of v;
      far field, c >= 15: f = u^a [P(u) + Q(u) L_b(u)], u = 1/c, L_b(u) = (u^b - 1)/b (= ln u at
        b = 0), with P = B(a,b)/2 + H and Q = b H Chebyshev series in u on [0, 1/15]; both stay
        finite through n = 1/3, which is how the log term there is carried without cancellation.
-   Beyond the table (c >= 2^48 - 1) the far field is evaluated directly: exact, but slower.
+   Beyond the table (c >= 2^40 - 1 = 1.1e12) the far field is evaluated directly: exact, but slower.
 ------------------------------------------------------------------------- */
 
 enum class FormKind : int { EXACT = 0, A4 = 1, A5 = 2, B3 = 3, OCTAVE = 4 };
 
 namespace octave {
-static constexpr int CELLS_PER_OCTAVE = 16;    // top 4 mantissa bits
+static constexpr int CELL_BITS = 5;              // top 5 mantissa bits pick the cell
+static constexpr int CELLS_PER_OCTAVE = 1 << CELL_BITS;
 static constexpr int CELL_DEGREE = 7;          // 8 coefficients: one 64-byte line per cell
 static constexpr int CELL_STRIDE = CELL_DEGREE + 1;
-static constexpr int OCTAVES = 48;             // v = 1 + c in [1, 2^48)
+static constexpr int OCTAVES = 40;             // v = 1 + c in [1, 2^40)
 static constexpr int CELLS = OCTAVES * CELLS_PER_OCTAVE;
-static constexpr double C_TABLE_END = 281474976710655.0;    // 2^48 - 1: last c in the table
+static constexpr double C_TABLE_END = 1099511627775.0;    // 2^40 - 1 (1.1e12): table's last c
 static constexpr int NEAR_PIECES = 16;                      // quarter octaves of v in [1, 16)
 static constexpr int NEAR_COEFFS = 16;                      // Chebyshev degree 15 per piece
 static constexpr int FAR_COEFFS = 11;                       // Chebyshev degree 10 in u
@@ -189,14 +193,16 @@ SQUEEZE_FUNCTION double octave_table(const FilmForm &form, double c)
   const double v = 1.0 + c;
   std::uint64_t bits;
   std::memcpy(&bits, &v, sizeof bits);
-  // sign, 11 exponent bits and the top 4 mantissa bits: (octave << 4 | sixteenth) + 0x3FF0
-  const std::uint64_t cell = (bits >> 48) - 0x3FF0u;
+  // sign, 11 exponent bits and the top CELL_BITS mantissa bits: (octave << CELL_BITS | cell) +
+  // (1023 << CELL_BITS), since the biased exponent of v >= 1 is 1023 + octave
+  constexpr int shift = 52 - octave::CELL_BITS;
+  const std::uint64_t cell = (bits >> shift) - (std::uint64_t(1023) << octave::CELL_BITS);
   if (cell >= static_cast<std::uint64_t>(octave::CELLS)) return octave_far_field(form, c);
-  // local coordinate in [-1, 1) from the remaining 48 mantissa bits, exactly
-  std::uint64_t frac_bits = (bits & 0x0000FFFFFFFFFFFFull) | 0x3FF0000000000000ull;
+  // local coordinate in [-1, 1) from the remaining mantissa bits, exactly
+  const std::uint64_t frac_bits = (bits & ((std::uint64_t(1) << shift) - 1)) | 0x3FF0000000000000ull;
   double frac;
-  std::memcpy(&frac, &frac_bits, sizeof frac);    // in [1, 1 + 1/16)
-  const double t = 32.0 * frac - 33.0;
+  std::memcpy(&frac, &frac_bits, sizeof frac);    // in [1, 1 + 1/CELLS_PER_OCTAVE)
+  const double t = (2.0 * octave::CELLS_PER_OCTAVE) * (frac - 1.0) - 1.0;
   const double *k = form.cells + cell * octave::CELL_STRIDE;
   return k[0] + t * (k[1] + t * (k[2] + t * (k[3] + t * (k[4] + t * (k[5] + t * (k[6] + t * k[7]))))));
 }
