@@ -61,7 +61,8 @@ SQUEEZE_FUNCTION double film_integral_n0(double c)
 SQUEEZE_FUNCTION double film_integral_n1(double c) { return 0.25 / ((1.0 + c) * (1.0 + c)); }
 
 /* ----------------------------------------------------------------------
-   Reference evaluator: relative accuracy about 1e-15 for n in [0, 3+], c in [1e-6, 1e15].
+   Reference evaluator: relative accuracy about 1e-14 (measured: <= 9e-15 against a long-double
+   quadrature) for n in [0, 3+], c in [1e-6, 1e15].
 
    With s = ln(u) shifted by L = ln c, f = (1/2) int_0^inf exp(-a w) (1 + c e^-w)^-(2n+1) dw.
    The integrand is positive (no cancellation) and analytic in the strip |Im w| < pi (its only
@@ -284,6 +285,79 @@ SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, 
                                       double B, double s0)
 {
   return prefactor * f * geometric_factor(speed, vreg, n, B, s0);
+}
+
+/* ----------------------------------------------------------------------
+   Stiffness and stable time integration
+
+   The squeeze force is a damper, F = A phi(V) with phi(V) = V^n (linear below vreg), whose
+   coefficient dF/dV grows like 1/s0 (n = 1) as a gap closes and like n F / V as V -> 0 (n < 1).
+   With m_eff = m1 m2 / (m1 + m2), an explicit step of the pair's relative motion is free of
+   overshoot for dt < tau = m_eff / (dF/dV) and unstable beyond 2 tau.
+------------------------------------------------------------------------- */
+
+// dF/dV at approach speed `speed` >= 0 for a force of magnitude F there. At speed 0 the slope of
+// the linear law is the force at vreg divided by vreg: force_at_vreg (0 when vreg = 0).
+SQUEEZE_FUNCTION double damping_coefficient(double F, double speed, double n, double vreg,
+                                            double force_at_vreg)
+{
+  if (speed >= vreg && speed > 0.0) return n * F / speed;
+  if (speed > 0.0) return F / speed;
+  return vreg > 0.0 ? force_at_vreg / vreg : (n < 1.0 ? INFINITY : (n == 1.0 ? INFINITY : 0.0));
+}
+
+// Relaxation time of the pair's relative normal motion, tau = m_eff / (dF/dV)
+SQUEEZE_FUNCTION double relaxation_time(double m_eff, double damping) { return m_eff / damping; }
+
+// Stable mode: the average force over a step dt that changes the pair's approach speed V0 > 0
+// exactly as the damper would at a frozen gap, m_eff dV/dt = -A phi(V), so the speed decays but
+// never reverses, however large dt is. F is the plain force at V0. With z = dt F / (m_eff V0)
+// (dt over the secant relaxation time) and q = 1 - n:
+//   power law, V >= vreg:   V^q falls linearly in time, V1 = V0 (1 - q z)^(1/q)  (n = 1: V0 e^-z);
+//                            for n < 1 and vreg = 0 the pair stops within the step when q z >= 1;
+//   linear law, V < vreg:   V1 = V0 e^-z', continuing from vreg if the step crosses it.
+// The result is m_eff (V0 - V1) / dt, written with expm1/log1p so that it equals F to rounding
+// when dt << tau (z -> 0), and never exceeds m_eff V0 / dt.
+SQUEEZE_FUNCTION double stable_damping_force(double F, double V0, double n, double vreg, double m_eff,
+                                             double dt)
+{
+  if (!(V0 > 0.0) || !(F > 0.0)) return F;
+  const double z = dt * F / (m_eff * V0);
+  const double q = 1.0 - n;
+  double drop;    // (V0 - V1) / V0
+  if (V0 <= vreg || q == 0.0) {
+    drop = -std::expm1(-z);
+  } else {
+    // z_r: the part of z spent before the speed reaches vreg (infinite when it never does)
+    const double ratio_q = (vreg > 0.0) ? std::pow(vreg / V0, q) : (q > 0.0 ? 0.0 : INFINITY);
+    const double z_r = (1.0 - ratio_q) / q;
+    if (z < z_r) {
+      const double lg = std::log1p(-q * z);
+      drop = -std::expm1(lg / q);
+    } else if (vreg > 0.0) {
+      // reaches vreg, then decays exponentially with rate (V0/vreg)^q per unit of z
+      drop = 1.0 - (vreg / V0) * std::exp(-(z - z_r) / ratio_q);
+    } else {
+      drop = 1.0;    // n < 1, no regularisation: stops within the step
+    }
+  }
+  return m_eff * V0 * drop / dt;
+}
+
+// Gap guard of the stable mode, for an approaching pair (V0 > 0) with surface gap > 0: the
+// smallest force that keeps the gap after the step, gap - dt (V0 + V1)/2 with V1 = V0 - F dt/m,
+// at or above `keep`, capped at 2 m_eff V0 / dt (V1 = -V0: an elastic reversal, which adds no
+// kinetic energy). Returns max(F, that force).
+SQUEEZE_FUNCTION double gap_guard_force(double F, double V0, double gap, double keep, double m_eff,
+                                        double dt)
+{
+  const double allowed = gap - keep;
+  if (!(V0 > 0.0) || !(allowed >= 0.0)) return F;
+  if (dt * (V0 - 0.5 * F * dt / m_eff) <= allowed) return F;
+  double need = 2.0 * m_eff * (V0 * dt - allowed) / (dt * dt);
+  const double cap = 2.0 * m_eff * V0 / dt;
+  if (need > cap) need = cap;
+  return need > F ? need : F;
 }
 
 }    // namespace squeeze
