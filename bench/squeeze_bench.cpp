@@ -188,12 +188,14 @@ NForms make_forms(double n, const CoeffFile *file)
 {
   NForms f;
   f.n = n;
-  const auto cp = fit::default_c_points();
+  // the papers' own point set X1 spans their range 2 <= c <= 400; relative least squares gives
+  // the paper forms their best relative accuracy there (absolute: up to 1.75 at n = 1.5)
+  const auto cp = fit::paper_x1_points();
   double res;
   for (FormKind k : {FormKind::A4, FormKind::A5, FormKind::B3}) {
     CoeffEntry e;
     e.n = n;
-    e.values = fit::fit_paper_form(k, n, cp, res);
+    e.values = fit::fit_paper_form(k, n, cp, res, /*relative=*/true);
     (k == FormKind::A4 ? f.a4 : k == FormKind::A5 ? f.a5 : f.b3) = make_film_form(k, e);
   }
   CoeffEntry e;

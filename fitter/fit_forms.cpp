@@ -20,6 +20,11 @@ std::vector<double> default_c_points()
   return c;
 }
 
+std::vector<double> paper_x1_points()
+{
+  return {2, 5, 10, 15, 20, 30, 40, 50, 60, 80, 100, 120, 150, 180, 200, 240, 280, 320, 360, 400};
+}
+
 // basis functions of the paper forms, eqs. (7), (8), (12) of Huang & Xu (2002)
 static std::vector<double> paper_basis(FormKind kind, double n, double c)
 {
@@ -36,7 +41,7 @@ static std::vector<double> paper_basis(FormKind kind, double n, double c)
 }
 
 std::vector<double> fit_paper_form(FormKind kind, double n, const std::vector<double> &c_points,
-                                   double &residual)
+                                   double &residual, bool relative)
 {
   const std::size_t m = c_points.size();
   const std::size_t p = static_cast<std::size_t>(form_row_length(kind));
@@ -52,7 +57,9 @@ std::vector<double> fit_paper_form(FormKind kind, double n, const std::vector<do
     const auto row = paper_basis(kind, n, c_points[i]);
     for (std::size_t j = 0; j < p; ++j) gsl_matrix_set(X.get(), i, j, row[j]);
     gsl_vector_set(y.get(), i, f[i]);
-    gsl_vector_set(w.get(), i, 1.0);    // the papers fit absolute values, unweighted
+    // absolute (the papers' method: reproduces their n = 0 row) or relative (weights 1/f^2:
+    // f spans orders of magnitude over 2 <= c <= 400, and a force needs relative accuracy)
+    gsl_vector_set(w.get(), i, relative ? 1.0 / (f[i] * f[i]) : 1.0);
   }
   std::unique_ptr<gsl_multifit_linear_workspace, decltype(&gsl_multifit_linear_free)> work(
       gsl_multifit_linear_alloc(m, p), gsl_multifit_linear_free);

@@ -13,11 +13,13 @@ namespace fit {
 
 // the papers' c points: 20, 40, ..., 400
 std::vector<double> default_c_points();
+// the papers' non-uniform set X1 (eq. 14a): 2, 5, 10, 15, 20, 30, ..., 360, 400
+std::vector<double> paper_x1_points();
 
-// Linear least squares of a paper form (A4, A5, B3) to the reference f on the c points.
+// Linear least squares of a paper form (absolute as the papers did, or relative: weights 1/f^2) (A4, A5, B3) to the reference f on the c points.
 // residual: the root-mean-square relative residual over the points.
 std::vector<double> fit_paper_form(FormKind kind, double n, const std::vector<double> &c_points,
-                                   double &residual);
+                                   double &residual, bool relative = false);
 
 // Our OCTAVE form: one file row (near-field Chebyshev pieces, far-field P and Q series).
 // residual: the largest |coefficient| dropped when truncating each series (a truncation bound).

@@ -6,7 +6,8 @@
      squeeze-fit exact            stdin "n c" lines -> "n c f" from the reference evaluator
      squeeze-fit check FILE [--points N]   per n: maximum relative error against the reference
 
-   FORM: OCTAVE (default), A5, A4, B3. LIST: 0:3:0.05 (inclusive range), 0.2,0.4,1 or fractions
+   FORM: OCTAVE (default), A5, A4, B3; --weights of their least squares: absolute (the papers',
+   default) or relative. LIST: 0:3:0.05 (inclusive range), 0.2,0.4,1 or fractions
    such as 1/3. --c gives the least-squares points of A4/A5/B3 (default 20, 40, ..., 400). */
 
 #include "fit_forms.h"
@@ -37,7 +38,7 @@ struct UsageError : std::runtime_error {
 };
 
 const char *USAGE =
-    "usage: squeeze-fit fit [--form OCTAVE|A5|A4|B3] --n LIST [--c LIST] [-o FILE]\n"
+    "usage: squeeze-fit fit [--form OCTAVE|A5|A4|B3] --n LIST [--c LIST] [--weights absolute|relative] [-o FILE]\n"
     "       squeeze-fit eval FILE      (reads 'n c' lines, writes 'n c f')\n"
     "       squeeze-fit exact          (reads 'n c' lines, writes 'n c f' from the reference)\n"
     "       squeeze-fit check FILE [--points N]\n"
@@ -89,7 +90,14 @@ Args parse_args(int argc, char **argv, int first, const std::vector<std::string>
 
 int cmd_fit(int argc, char **argv)
 {
-  const Args args = parse_args(argc, argv, 2, {"--form", "--n", "--c", "-o"});
+  const Args args = parse_args(argc, argv, 2, {"--form", "--n", "--c", "--weights", "-o"});
+  bool relative = false;
+  if (args.opt.count("--weights")) {
+    const std::string w = args.opt.at("--weights");
+    if (w != "absolute" && w != "relative")
+      throw UsageError("--weights: expected 'absolute' or 'relative', got '" + w + "'");
+    relative = (w == "relative");
+  }
   if (!args.positional.empty()) throw UsageError("unexpected argument '" + args.positional[0] + "'");
   FormKind kind = FormKind::OCTAVE;
   if (args.opt.count("--form")) {
@@ -137,7 +145,7 @@ int cmd_fit(int argc, char **argv)
     if (kind == FormKind::OCTAVE)
       e.values = fit::fit_octave_row(n, residual);
     else
-      e.values = fit::fit_paper_form(kind, n, c_points, residual);
+      e.values = fit::fit_paper_form(kind, n, c_points, residual, relative);
     const FilmFormStore store = make_film_form(kind, e);
     const auto rep = fit::measure_error(store.form, file.c_min, file.c_max, CHECK_POINTS);
     e.max_rel_error = rep.max_rel_error;
@@ -167,7 +175,7 @@ int cmd_fit(int argc, char **argv)
     h.push_back(" form: B3 (Huang & Xu 2002, eq. 12): f = B1/c^2 + B2/(c^2 (1+c)^(2n-1)) + B3/(c^2 (1+c)^(2n)); values B1..B3");
   }
   if (kind != FormKind::OCTAVE)
-    h.push_back(" least squares (unweighted) on c = " + format_list(c_points));
+    h.push_back(std::string(relative ? " relative least squares (weights 1/f^2)" : " least squares (unweighted, as the papers)") + " on c = " + format_list(c_points));
   h.push_back(" n values: " + format_list(ns));
   char range[160];
   std::snprintf(range, sizeof range, " valid for c in [%g, %g]; measured maximum relative error per n against the", file.c_min, file.c_max);
