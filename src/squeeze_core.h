@@ -344,20 +344,20 @@ SQUEEZE_FUNCTION double stable_damping_force(double F, double V0, double n, doub
   return m_eff * V0 * drop / dt;
 }
 
-// Gap guard of the stable mode, for an approaching pair (V0 > 0) with surface gap > 0: the
-// smallest force that keeps the gap after the step, gap - dt (V0 + V1)/2 with V1 = V0 - F dt/m,
-// at or above `keep`, capped at 2 m_eff V0 / dt (V1 = -V0: an elastic reversal, which adds no
-// kinetic energy). Returns max(F, that force).
+// Gap guard of the stable mode, for an approaching pair (V0 > 0) with surface gap > 0. In
+// velocity Verlet the force computed now sets the approach speed of the next drift,
+// V1 = V0 - F dt / m_eff, and the gap after it is gap - dt V1. Returns max(F, the smallest force
+// that keeps that gap at or above `keep`), capped at m_eff V0 / dt (V1 = 0: the approach stops;
+// it is never reversed, so no kinetic energy is added).
 SQUEEZE_FUNCTION double gap_guard_force(double F, double V0, double gap, double keep, double m_eff,
                                         double dt)
 {
   const double allowed = gap - keep;
   if (!(V0 > 0.0) || !(allowed >= 0.0)) return F;
-  if (dt * (V0 - 0.5 * F * dt / m_eff) <= allowed) return F;
-  double need = 2.0 * m_eff * (V0 * dt - allowed) / (dt * dt);
-  const double cap = 2.0 * m_eff * V0 / dt;
-  if (need > cap) need = cap;
-  return need > F ? need : F;
+  if (dt * (V0 - F * dt / m_eff) <= allowed) return F;
+  const double stop = m_eff * V0 / dt;
+  const double need = stop - m_eff * allowed / (dt * dt);
+  return need > F ? (need < stop ? need : stop) : F;
 }
 
 }    // namespace squeeze

@@ -68,13 +68,17 @@ TEST(Stability, StableForceMatchesTheExactDamperOverTheStep)
 TEST(Stability, GapGuardKeepsTheGapAndAddsNoEnergy)
 {
   const double m = 1.0, dt = 1.0, gap = 0.1, keep = 0.01;
-  for (double V0 : {0.01, 0.1, 1.0, 10.0}) {
-    const double F = gap_guard_force(0.0, V0, gap, keep, m, dt);
-    const double V1 = V0 - F * dt / m;
-    EXPECT_GE(V1, -V0 * (1 + 1e-15)) << "V0=" << V0;    // |V1| <= V0: kinetic energy does not grow
-    const double gap_after = gap - dt * 0.5 * (V0 + V1);
-    EXPECT_GE(gap_after, keep - 1e-12) << "V0=" << V0;
-  }
+  for (double V0 : {0.01, 0.1, 1.0, 10.0})
+    for (double F0 : {0.0, 0.5 * V0}) {
+      const double F = gap_guard_force(F0, V0, gap, keep, m, dt);
+      const double V1 = V0 - F * dt / m;    // approach speed of the next drift
+      EXPECT_GE(F, F0);
+      EXPECT_GE(V1, -1e-15) << "V0=" << V0;    // never reversed: no kinetic energy added
+      EXPECT_GE(gap - dt * V1, keep - 1e-12) << "V0=" << V0;
+    }
   // a slow approach is left alone
   EXPECT_EQ(gap_guard_force(0.5, 0.01, gap, keep, m, dt), 0.5);
+  // separation and overlap are left alone
+  EXPECT_EQ(gap_guard_force(0.5, -1.0, gap, keep, m, dt), 0.5);
+  EXPECT_EQ(gap_guard_force(0.5, 1.0, -0.1, keep, m, dt), 0.5);
 }
