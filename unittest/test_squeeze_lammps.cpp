@@ -140,7 +140,7 @@ std::vector<Sphere> random_pairs(std::mt19937_64 &rng, int count, double gapcut,
     norm = std::sqrt(norm);
     const double dist = a.radius + b.radius + gap;
     for (int d = 0; d < 3; d++) {
-      a.x[d] = (d == 0 ? 12.0 * p : 0.0);
+      a.x[d] = 12.0 * ((d == 0 ? p : d == 1 ? p / 4 : p / 16) % 4);    // 4x4x4 grid of pairs
       b.x[d] = a.x[d] + dist * e[d] / norm;
       a.v[d] = gauss(rng);
       b.v[d] = gauss(rng);
@@ -235,7 +235,7 @@ TEST(Direction, SignEqualOppositeAndSingle)
       Sphere b{{0, 0, 0}, {0, 0, 0}, 1.1};
       const double dist = 0.8 + 1.1 + 0.05;
       // tangential velocity t (perpendicular to e) always, normal part vsign
-      const double t[3] = {0.8, 0.6, 0.0};
+      const double t[3] = {0.8, 1.0, 0.0};    // t . e = 0
       for (int d = 0; d < 3; d++) {
         b.x[d] = dist * e[d];
         a.v[d] = 0.3 * vsign * e[d] + 0.7 * t[d];
