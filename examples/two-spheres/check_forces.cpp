@@ -35,7 +35,7 @@ int main(int argc, char **argv)
     if (w >> id >> x >> r >> vx >> fx) atoms[id] = {x, r, vx, fx};
   }
   std::FILE *table = std::fopen(argv[5], "w");
-  std::fprintf(table, "# gap/R  F_lammps  F_formula  rel_error  F_reynolds(n=1)\n");
+  std::fprintf(table, "# gap/R  F_lammps  F_formula  rel_error  F_reynolds(n=1)  F_lammps/scale  F_formula/scale  F_reynolds/scale, scale = K V^n R^(2-n)\n");
   double worst = 0.0, worst_reynolds = 0.0;
   int pairs = 0;
   for (int k = 1; 2 * k <= static_cast<int>(atoms.size()); k++) {
@@ -53,7 +53,9 @@ int main(int argc, char **argv)
     worst = std::fmax(worst, rel);
     const double reynolds = 1.5 * squeeze::PI * K * R * R * V / s0;
     if (n == 1.0 && s0 < 1e-3 * R) worst_reynolds = std::fmax(worst_reynolds, std::fabs(F_lmp / reynolds - 1.0));
-    std::fprintf(table, "%.6e %.10e %.10e %.3e %.10e\n", s0 / R, F_lmp, F, rel, reynolds);
+    const double scale = K * std::pow(V, n) * std::pow(R, 2.0 - n);    // F / scale depends on s0/R only
+    std::fprintf(table, "%.6e %.10e %.10e %.3e %.10e %.10e %.10e %.10e\n", s0 / R, F_lmp, F, rel, reynolds,
+                 F_lmp / scale, F / scale, reynolds / scale);
     ++pairs;
   }
   std::fclose(table);

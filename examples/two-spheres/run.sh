@@ -27,12 +27,12 @@ set output "$here/two-spheres.png"
 set logscale xy
 set format y "%.0e"
 set xlabel "surface gap s0 / R"
-set ylabel "squeeze force F (LJ units, K = 1, V = 0.2)"
+set ylabel "F / (K V^n R^(2-n))"
 set key top right
-set title "two spheres: LAMMPS (points) vs formula (lines); dashed: Reynolds n = 1"
-plot for [n in "0.3 0.5 1 1.5 2"] "table.n".n.".dat" u 1:2 w p pt 7 ps 0.8 t "LAMMPS n = ".n, \
-     for [n in "0.3 0.5 1 1.5 2"] "table.n".n.".dat" u 1:3 w l lc rgb "gray" notitle, \
-     "table.n1.dat" u 1:5 w l dt 2 lw 2 t "Reynolds (3/2) pi mu R^2 V / s0"
+set title "two spheres, R1 = 1, R2 = 0.5..2: LAMMPS (points) vs formula (lines); dashed: Reynolds, n = 1"
+plot for [n in "0.3 0.5 1 1.5 2"] "table.n".n.".dat" u 1:6 w p pt 7 ps 0.8 t "LAMMPS n = ".n, \
+     for [n in "0.3 0.5 1 1.5 2"] "table.n".n.".dat" u 1:7 w l lc rgb "gray" notitle, \
+     "table.n1.dat" u 1:8 w l dt 2 lw 2 t "Reynolds (3/2) pi mu R^2 V / s0"
 GP
   echo "two-spheres: plot written to examples/two-spheres/two-spheres.png"
 fi
