@@ -67,4 +67,36 @@ inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify, c
 
 }    // namespace squeeze_compat
 
+/* ----------------------------------------------------------------------
+   KOKKOS (squeeze/powerlaw/kk, issue 5). After the CPU class's request_half_list() in
+   init_style(), the Kokkos style turns that request into a Kokkos list on the host or device,
+   half (default) or full (package kokkos neigh full):
+   2021: fields of neighbor->requests[neighbor->nrequest - 1], like pair_lj_cut_kokkos.cpp;
+   newer: neighbor->find_request(pair) and its set_kokkos_host/set_kokkos_device/enable_full.
+------------------------------------------------------------------------- */
+#include "neigh_request.h"
+
+namespace squeeze_compat {
+
+inline void kokkos_list_request(LAMMPS_NS::Pair *pair, LAMMPS_NS::Neighbor *neighbor, bool host, bool device,
+                                bool full)
+{
+#if SQUEEZE_LAMMPS_NEW_API
+  auto *request = neighbor->find_request(pair);
+  request->set_kokkos_host(host ? 1 : 0);
+  request->set_kokkos_device(device ? 1 : 0);
+  if (full) request->enable_full();
+#else
+  (void) pair;
+  LAMMPS_NS::NeighRequest *request = neighbor->requests[neighbor->nrequest - 1];
+  request->kokkos_host = host ? 1 : 0;
+  request->kokkos_device = device ? 1 : 0;
+  request->full = full ? 1 : 0;
+  request->half = full ? 0 : 1;
+#endif
+}
+
+}    // namespace squeeze_compat
+// ---- end of the KOKKOS block -------------------------------------------
+
 #endif

@@ -1,0 +1,344 @@
+/* ----------------------------------------------------------------------
+   squeeze-powerlaw: pair style squeeze/powerlaw/kk.
+   SPDX-License-Identifier: GPL-2.0-or-later
+
+   Follows LAMMPS's KOKKOS conventions (pair_gran_hooke_history_kokkos.cpp, pair_lj_cut_kokkos.cpp):
+   AtomKokkos views with sync/modified by datamask, the neighbour request adjusted after the CPU
+   class made it, per-atom virial in a DualView, fdotr virial for half lists. The physics is the
+   CPU class's squeeze::pair_fpair<KIND>() on the same PairParams, copied to the device once per
+   init_one() (restart, run, fix adapt).
+------------------------------------------------------------------------- */
+
+#include "pair_squeeze_powerlaw_kokkos.h"
+
+#include "atom_kokkos.h"
+#include "atom_masks.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "kokkos.h"
+#include "memory_kokkos.h"
+#include "neigh_list_kokkos.h"
+#include "neighbor.h"
+#include "squeeze_compat.h"
+#include "update.h"
+
+#include <cstring>
+#include <string>
+#include <type_traits>
+
+using namespace LAMMPS_NS;
+using squeeze::FormKind;
+using squeeze::PowKind;
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType>
+PairSqueezePowerlawKokkos<DeviceType>::PairSqueezePowerlawKokkos(LAMMPS *lmp) :
+    PairSqueezePowerlaw(lmp), dup_rows(0), neighflag(HALF), nlocal(0), nall(0),
+    scatter_request(SqueezeCanDuplicate<DeviceType>::value ? SQUEEZE_SCATTER_DUPLICATED : SQUEEZE_SCATTER_ATOMIC),
+    scatter_given(false)
+{
+  kokkosable = 1;
+  atomKK = (AtomKokkos *) atom;
+  execution_space = ExecutionSpaceFromDevice<DeviceType>::space;
+  datamask_read = X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | ENERGY_MASK | VIRIAL_MASK;
+  datamask_modify = F_MASK | ENERGY_MASK | VIRIAL_MASK;
+}
+
+template <class DeviceType> PairSqueezePowerlawKokkos<DeviceType>::~PairSqueezePowerlawKokkos()
+{
+  if (copymode) return;
+  memoryKK->destroy_kokkos(k_eatom, eatom);
+  memoryKK->destroy_kokkos(k_vatom, vatom);
+  eatom = nullptr;
+  vatom = nullptr;
+}
+
+/* ----------------------------------------------------------------------
+   pair_style squeeze/powerlaw/kk [coeffs FILE] [form NAME] [scatter atomic|duplicated]
+   scatter is Kokkos-only (how threads combine forces on shared atoms); the rest is the CPU style's
+------------------------------------------------------------------------- */
+
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::settings(int narg, char **arg)
+{
+  std::vector<char *> rest;
+  for (int iarg = 0; iarg < narg; iarg++) {
+    if (strcmp(arg[iarg], "scatter") == 0) {
+      if (iarg + 1 >= narg) error->all(FLERR, "pair_style squeeze/powerlaw/kk: scatter needs atomic or duplicated");
+      const std::string how = arg[iarg + 1];
+      if (how == "atomic") scatter_request = SQUEEZE_SCATTER_ATOMIC;
+      else if (how == "duplicated") scatter_request = SQUEEZE_SCATTER_DUPLICATED;
+      else
+        error->all(FLERR, "pair_style squeeze/powerlaw/kk: scatter {}: expected atomic or duplicated", how);
+      scatter_given = true;
+      iarg++;
+    } else {
+      rest.push_back(arg[iarg]);
+    }
+  }
+  d_cells.clear();
+  PairSqueezePowerlaw::settings(static_cast<int>(rest.size()), rest.data());
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_style()
+{
+  if (form_kind() == FormKind::EXACT)
+    error->all(FLERR,
+               "pair_style squeeze/powerlaw/kk: form exact (the host-only reference evaluator) is not "
+               "available with Kokkos; use the CPU style (no -sf kk, or pair_style squeeze/powerlaw) "
+               "for form exact, or a coefficient-file form (default: OCTAVE, relative error < 1e-12)");
+
+  PairSqueezePowerlaw::init_style();
+
+  // the CPU class made a plain half list request; make it a Kokkos one, half or full
+  neighflag = lmp->kokkos->neighflag;
+  if (neighflag != FULL && neighflag != HALF && neighflag != HALFTHREAD)
+    error->all(FLERR, "pair_style squeeze/powerlaw/kk: package kokkos neigh must be half or full");
+  const bool host = std::is_same<DeviceType, LMPHostType>::value && !std::is_same<DeviceType, LMPDeviceType>::value;
+  const bool device = std::is_same<DeviceType, LMPDeviceType>::value;
+  squeeze_compat::kokkos_list_request(this, neighbor, host, device, neighflag == FULL);
+
+  if (scatter_given && scatter_request == SQUEEZE_SCATTER_DUPLICATED && !SqueezeCanDuplicate<DeviceType>::value &&
+      comm->me == 0)
+    error->warning(FLERR, "pair_style squeeze/powerlaw/kk: scatter duplicated needs a CPU thread back end; "
+                          "using atomic updates");
+
+  // per-type-pair parameters (filled by init_one) and the largest radius per type, on the device
+  const int nt = atom->ntypes;
+  k_params = SqueezeParamsDual<DeviceType>("pair:squeeze:params", nt + 1, nt + 1);
+  d_cells.clear();
+  d_maxrad = Kokkos::View<double *, DeviceType>("pair:squeeze:maxrad", nt + 1);
+  Kokkos::View<const double *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> h_maxrad(maxrad, nt + 1);
+  auto m_maxrad = Kokkos::create_mirror_view(d_maxrad);
+  Kokkos::deep_copy(m_maxrad, h_maxrad);
+  Kokkos::deep_copy(d_maxrad, m_maxrad);
+}
+
+// The device copy of one OCTAVE table (one per n in use), made on first use after init_style.
+template <class DeviceType>
+const double *PairSqueezePowerlawKokkos<DeviceType>::device_table(const double *host_cells)
+{
+  if (!host_cells) return nullptr;    // A4, A5, B3: coefficients only
+  for (const auto &entry : d_cells)
+    if (entry.first == host_cells) return entry.second.data();
+  const std::size_t size = static_cast<std::size_t>(squeeze::octave::CELLS) * squeeze::octave::CELL_STRIDE;
+  Kokkos::View<double *, DeviceType> table("pair:squeeze:cells", size);
+  Kokkos::View<const double *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> host(host_cells, size);
+  auto mirror = Kokkos::create_mirror_view(table);
+  Kokkos::deep_copy(mirror, host);
+  Kokkos::deep_copy(table, mirror);
+  d_cells.emplace_back(host_cells, table);
+  return table.data();
+}
+
+template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::init_one(int i, int j)
+{
+  const double cut = PairSqueezePowerlaw::init_one(i, j);
+  squeeze::PairParams p = pair_params(i, j);
+  p.form.cells = device_table(p.form.cells);
+  k_params.h_view(i, j) = p;
+  k_params.h_view(j, i) = p;
+  k_params.template modify<LMPHostType>();
+  return cut;
+}
+
+/* ----------------------------------------------------------------------
+   radii against the neighbour cutoff, at reneighbouring, on the device; the CPU class's check
+   (host data) runs only to report an atom that grew beyond it
+------------------------------------------------------------------------- */
+
+namespace {
+template <class DeviceType> struct SqueezeRadiusCheck {
+  typedef DeviceType device_type;
+  typedef int value_type;
+  typename ArrayTypes<DeviceType>::t_float_1d_randomread radius;
+  typename ArrayTypes<DeviceType>::t_int_1d_randomread type;
+  Kokkos::View<const double *, DeviceType> maxrad;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, int &count) const
+  {
+    if (radius[i] > maxrad[type[i]]) count++;
+  }
+};
+}    // namespace
+
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::check_radii_on_device()
+{
+  SqueezeRadiusCheck<DeviceType> check{radius, type, d_maxrad};
+  int count = 0;
+  Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, nlocal), check, count);
+  if (count) {
+    atomKK->sync(Host, RADIUS_MASK | TYPE_MASK | TAG_MASK);
+    check_radii_against_cutoff();
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
+{
+  if (neighflag == FULL) no_virial_fdotr_compute = 1;
+  ev_init(eflag_in, vflag_in, 0);
+
+  // the force is dissipative: per-atom energy is zero, but must exist for compute pe/atom
+  if (eflag_atom) {
+    memoryKK->destroy_kokkos(k_eatom, eatom);
+    memoryKK->create_kokkos(k_eatom, eatom, maxeatom, "pair:eatom");
+  }
+  if (vflag_atom) {
+    memoryKK->destroy_kokkos(k_vatom, vatom);
+    memoryKK->create_kokkos(k_vatom, vatom, maxvatom, "pair:vatom");
+    d_vatom = k_vatom.template view<DeviceType>();
+  }
+
+  atomKK->sync(execution_space, datamask_read);
+  if (eflag_either || vflag_either) atomKK->modified(execution_space, datamask_modify);
+  else atomKK->modified(execution_space, F_MASK);
+  k_params.template sync<DeviceType>();
+
+  x = atomKK->k_x.view<DeviceType>();
+  v = atomKK->k_v.view<DeviceType>();
+  f = atomKK->k_f.view<DeviceType>();
+  radius = atomKK->k_radius.view<DeviceType>();
+  type = atomKK->k_type.view<DeviceType>();
+  nlocal = atom->nlocal;
+  nall = atom->nlocal + atom->nghost;
+
+  if (neighbor->ago == 0) check_radii_on_device();
+
+  // one dispatch per compute(): form x power x list flavour x newton x scatter x virial; the
+  // specialised powers only for OCTAVE, the paper forms (comparisons) take the general pow
+  EV_FLOAT ev;
+  switch (form_kind()) {
+    case FormKind::OCTAVE:
+      switch (pow_kind) {
+        case PowKind::HALF: dispatch<FormKind::OCTAVE, PowKind::HALF>(ev); break;
+        case PowKind::ONE: dispatch<FormKind::OCTAVE, PowKind::ONE>(ev); break;
+        case PowKind::THREE_HALVES: dispatch<FormKind::OCTAVE, PowKind::THREE_HALVES>(ev); break;
+        case PowKind::GENERAL: dispatch<FormKind::OCTAVE, PowKind::GENERAL>(ev); break;
+      }
+      break;
+    case FormKind::A5: dispatch<FormKind::A5, PowKind::GENERAL>(ev); break;
+    case FormKind::A4: dispatch<FormKind::A4, PowKind::GENERAL>(ev); break;
+    case FormKind::B3: dispatch<FormKind::B3, PowKind::GENERAL>(ev); break;
+    case FormKind::EXACT: error->all(FLERR, "pair_style squeeze/powerlaw/kk: form exact is host-only"); break;
+  }
+
+  if (vflag_global)
+    for (int k = 0; k < 6; k++) virial[k] += ev.v[k];
+  if (vflag_atom) {
+    k_vatom.template modify<DeviceType>();
+    k_vatom.template sync<LMPHostType>();
+  }
+  if (vflag_fdotr) pair_virial_fdotr_compute(this);
+}
+
+template <class DeviceType>
+template <FormKind KIND, PowKind POW>
+void PairSqueezePowerlawKokkos<DeviceType>::dispatch(EV_FLOAT &ev)
+{
+  const bool newton = force->newton_pair != 0;
+  if (neighflag == FULL) {
+    launch<KIND, POW, FULL, 0, SQUEEZE_SCATTER_ATOMIC>(ev);    // no writes to j: newton, scatter unused
+  } else if (neighflag == HALF) {
+    if (newton) launch<KIND, POW, HALF, 1, SQUEEZE_SCATTER_ATOMIC>(ev);
+    else launch<KIND, POW, HALF, 0, SQUEEZE_SCATTER_ATOMIC>(ev);
+  } else if (scatter_request == SQUEEZE_SCATTER_DUPLICATED && SqueezeCanDuplicate<DeviceType>::value) {
+    if (newton) launch<KIND, POW, HALFTHREAD, 1, SQUEEZE_SCATTER_DUPLICATED>(ev);
+    else launch<KIND, POW, HALFTHREAD, 0, SQUEEZE_SCATTER_DUPLICATED>(ev);
+  } else {
+    if (newton) launch<KIND, POW, HALFTHREAD, 1, SQUEEZE_SCATTER_ATOMIC>(ev);
+    else launch<KIND, POW, HALFTHREAD, 0, SQUEEZE_SCATTER_ATOMIC>(ev);
+  }
+}
+
+template <class DeviceType>
+template <FormKind KIND, PowKind POW, int NEIGHFLAG, int NEWTON_PAIR, int SCATTER>
+void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
+{
+  using Plain = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 0, SCATTER>;
+  using Tally = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 1, SCATTER>;
+  const int inum = list->inum;
+  if (vflag_global || vflag_atom) {
+    Tally kernel;
+    fill_kernel(kernel);
+    scatter_begin(kernel.dup_f);
+    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, inum), kernel, ev);
+    scatter_end(kernel.dup_f);
+  } else {
+    Plain kernel;
+    fill_kernel(kernel);
+    scatter_begin(kernel.dup_f);
+    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, inum), kernel);
+    scatter_end(kernel.dup_f);
+  }
+}
+
+// everything but the force scatter
+template <class DeviceType>
+template <class Kernel>
+void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
+{
+  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
+  kernel.x = x;
+  kernel.v = v;
+  kernel.radius = radius;
+  kernel.type = type;
+  kernel.d_vatom = d_vatom;
+  kernel.d_neighbors = k_list->d_neighbors;
+  kernel.d_ilist = k_list->d_ilist;
+  kernel.d_numneigh = k_list->d_numneigh;
+  kernel.params = k_params.template view<DeviceType>();
+  kernel.nlocal = nlocal;
+  kernel.vflag_global = vflag_global;
+  kernel.vflag_atom = vflag_atom;
+}
+// Plain or atomic updates straight into f.
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::scatter_begin(ForceScatterDirect &sf)
+{
+  sf = ForceScatterDirect(f);
+}
+
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::scatter_end(ForceScatterDirect &) {}
+
+// Thread-private copies hold rows [0, dup_rows) >= nall: made again only when the atom count
+// outgrows them (with some headroom), zeroed every step, added into f after the loop.
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::scatter_begin(ForceScatterDuplicated &sf)
+{
+  const int capacity = static_cast<int>(f.extent(0));
+  if (dup_rows < nall || dup_rows > capacity) {
+    dup_rows = nall + nall / 16 + 64;
+    if (dup_rows > capacity) dup_rows = capacity;
+    dup_f = ForceScatterDuplicated(Kokkos::subview(f, std::make_pair(0, dup_rows), Kokkos::ALL()));
+  } else {
+    dup_f.reset();
+  }
+  sf = dup_f;
+}
+
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::scatter_end(ForceScatterDuplicated &sf)
+{
+  auto f_rows = Kokkos::subview(f, std::make_pair(0, dup_rows), Kokkos::ALL());
+  Kokkos::Experimental::contribute(f_rows, sf);
+}
+
+template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::memory_usage()
+{
+  double bytes = PairSqueezePowerlaw::memory_usage();
+  bytes += static_cast<double>(k_params.extent(0) * k_params.extent(1)) * sizeof(squeeze::PairParams);
+  for (const auto &entry : d_cells) bytes += static_cast<double>(entry.second.extent(0)) * sizeof(double);
+  if (dup_rows) bytes += 3.0 * dup_rows * sizeof(F_FLOAT) * DeviceType::concurrency();
+  return bytes;
+}
+
+namespace LAMMPS_NS {
+template class PairSqueezePowerlawKokkos<LMPDeviceType>;
+#ifdef LMP_KOKKOS_GPU
+template class PairSqueezePowerlawKokkos<LMPHostType>;
+#endif
+}    // namespace LAMMPS_NS
