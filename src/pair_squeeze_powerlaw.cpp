@@ -42,7 +42,7 @@ static constexpr const char *PAPER_A5_FILE = "squeeze-paper-A5.sqz";     // A5, 
 PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
-    maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0)
+    maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL)
 {
   single_enable = 1;
   restartinfo = 1;
@@ -95,13 +95,22 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   if (neighbor->ago == 0) check_radii_against_cutoff();
 
   const bool newton = force->newton_pair != 0;
-#define SQUEEZE_DISPATCH(KIND)                          \
-  if (evflag) {                                         \
-    if (newton) eval<KIND, 1, 1>();                     \
-    else eval<KIND, 1, 0>();                            \
-  } else {                                              \
-    if (newton) eval<KIND, 0, 1>();                     \
-    else eval<KIND, 0, 0>();                            \
+  // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
+  // x virial/energy tally x newton
+#define SQUEEZE_DISPATCH_FLAGS(KIND, POW)                \
+  if (evflag) {                                          \
+    if (newton) eval<KIND, POW, 1, 1>();                 \
+    else eval<KIND, POW, 1, 0>();                        \
+  } else {                                               \
+    if (newton) eval<KIND, POW, 0, 1>();                 \
+    else eval<KIND, POW, 0, 0>();                        \
+  }
+#define SQUEEZE_DISPATCH(KIND)                                                                            \
+  switch (pow_kind) {                                                                                     \
+    case squeeze::PowKind::HALF: SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::HALF); break;             \
+    case squeeze::PowKind::ONE: SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::ONE); break;               \
+    case squeeze::PowKind::THREE_HALVES: SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::THREE_HALVES); break; \
+    case squeeze::PowKind::GENERAL: SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::GENERAL); break;       \
   }
   switch (kind) {
     case FormKind::OCTAVE: SQUEEZE_DISPATCH(FormKind::OCTAVE); break;
@@ -111,11 +120,12 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
     case FormKind::EXACT: SQUEEZE_DISPATCH(FormKind::EXACT); break;
   }
 #undef SQUEEZE_DISPATCH
+#undef SQUEEZE_DISPATCH_FLAGS
 
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-template <FormKind KIND, int EVFLAG, int NEWTON_PAIR> void PairSqueezePowerlaw::eval()
+template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void PairSqueezePowerlaw::eval()
 {
   const double *const *const x = atom->x;
   const double *const *const v = atom->v;
@@ -152,7 +162,7 @@ template <FormKind KIND, int EVFLAG, int NEWTON_PAIR> void PairSqueezePowerlaw::
       if (rsq > reach * reach) continue;
 
       const double dvdx = (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
-      const double fpair = squeeze::pair_fpair<KIND>(p, std::sqrt(rsq), radi, radj, dvdx);
+      const double fpair = squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx);
       const double fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
       fxtmp += fx;
       fytmp += fy;
@@ -417,6 +427,13 @@ double PairSqueezePowerlaw::init_one(int i, int j)
   p.form = film_form_for(p.n);
   params[i * (atom_ntypes + 1) + j] = p;
   params[j * (atom_ntypes + 1) + i] = p;
+
+  // x^n specialisation, only when every type pair shares one special n; redone at every
+  // init_one, since fix adapt may change n through reinit()
+  pow_kind = squeeze::pow_kind_for(p.n);
+  for (int a = 1; a <= atom_ntypes; a++)
+    for (int b = a; b <= atom_ntypes; b++)
+      if (setflag[a][b] && squeeze::pow_kind_for(nflow[a][b]) != pow_kind) pow_kind = squeeze::PowKind::GENERAL;
 
   K[j][i] = K[i][j];
   nflow[j][i] = nflow[i][j];

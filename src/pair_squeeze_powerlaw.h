@@ -77,7 +77,8 @@ class PairSqueezePowerlaw : public Pair {
   const squeeze::FilmForm &film_form_for(double n);
   std::string pair_coeff_line(int i, int j) const;
   void check_radii_against_cutoff();
-  template <squeeze::FormKind KIND, int EVFLAG, int NEWTON_PAIR> void eval();
+  squeeze::PowKind pow_kind;    // x^n evaluation, chosen in init for the n values in use
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void eval();
 };
 
 }    // namespace LAMMPS_NS
