@@ -46,3 +46,8 @@ add_test(NAME SqueezeMpiRanks
                  -DDECK=${CMAKE_CURRENT_SOURCE_DIR}/in.mpi-ranks -DWORK=${CMAKE_BINARY_DIR}/mpi-ranks
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.cmake)
 set_tests_properties(SqueezeMpiRanks PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${PROJECT_SOURCE_DIR}/potentials")
+
+# ---- squeeze/powerlaw/kk (issue 5): YAML cases with the kk suffix, suspension deck ------------
+if(SQUEEZE_KOKKOS)
+  add_subdirectory(kokkos)
+endif()

@@ -1,5 +1,7 @@
 # awk -f compare_forces.awk REF.dump OTHER.dump: per-atom force comparison of two sorted LAMMPS
-# custom dumps (id fx fy fz); exit 1 when |df| > 1e-12 (|f| + 1e-12 max|f|) for any atom.
+# custom dumps (id fx fy fz); exit 1 when |df| > tol (|f| + tol max|f|) for any atom.
+# tol: -v tol=T (default 1e-12).
+BEGIN { if (tol == "") tol = 1e-12 }
 FNR == 1 { file++ }
 /^ITEM: ATOMS/ { atoms[file] = 1; next }
 /^ITEM:/ { atoms[file] = 0; next }
@@ -8,8 +10,8 @@ atoms[file] && NF == 4 {
   else {
     n++; dx = $2 - fx[$1]; dy = $3 - fy[$1]; dz = $4 - fz[$1]
     d = sqrt(dx*dx + dy*dy + dz*dz); m = sqrt(fx[$1]^2 + fy[$1]^2 + fz[$1]^2)
-    rel = d / (m + 1e-12 * fmax); if (rel > worst) worst = rel
-    if (d > 1e-12 * (m + fmax * 1e-12)) bad++
+    rel = d / (m + tol * fmax); if (rel > worst) worst = rel
+    if (d > tol * (m + fmax * tol)) bad++
   }
 }
-END { printf "%d atoms, max relative difference %.3g, %d above 1e-12\n", n, worst, bad; exit (bad > 0 || n == 0) }
+END { printf "%d atoms, max relative difference %.3g, %d above %g\n", n, worst, bad, tol; exit (bad > 0 || n == 0) }
