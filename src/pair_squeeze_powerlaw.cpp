@@ -42,8 +42,15 @@ static constexpr const char *PAPER_A5_FILE = "squeeze-paper-A5.sqz";     // A5, 
 PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
-    maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL)
+    maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
+    check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0)
 {
+  nextra = 2;    // compute pair: tau_min, dt / tau_min
+  pvector = new double[nextra];
+  pvector[0] = INFINITY;
+  pvector[1] = 0.0;
+  comm_forward = 1;    // partner counts of the stable mode
+  comm_reverse = 1;
   single_enable = 1;
   restartinfo = 1;
   writedata = 1;
@@ -52,6 +59,7 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
 
 PairSqueezePowerlaw::~PairSqueezePowerlaw()
 {
+  delete[] pvector;
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -95,15 +103,19 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   if (neighbor->ago == 0) check_radii_against_cutoff();
 
   const bool newton = force->newton_pair != 0;
+  if (stable) count_partners();
   // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
   // x virial/energy tally x newton
+#define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON)   \
+  if (stable) eval<KIND, POW, EV, NEWTON, 1>();          \
+  else eval<KIND, POW, EV, NEWTON, 0>();
 #define SQUEEZE_DISPATCH_FLAGS(KIND, POW)                \
   if (evflag) {                                          \
-    if (newton) eval<KIND, POW, 1, 1>();                 \
-    else eval<KIND, POW, 1, 0>();                        \
+    if (newton) { SQUEEZE_DISPATCH_MODE(KIND, POW, 1, 1) } \
+    else { SQUEEZE_DISPATCH_MODE(KIND, POW, 1, 0) }        \
   } else {                                               \
-    if (newton) eval<KIND, POW, 0, 1>();                 \
-    else eval<KIND, POW, 0, 0>();                        \
+    if (newton) { SQUEEZE_DISPATCH_MODE(KIND, POW, 0, 1) } \
+    else { SQUEEZE_DISPATCH_MODE(KIND, POW, 0, 0) }        \
   }
 #define SQUEEZE_DISPATCH(KIND)                                                                            \
   switch (pow_kind) {                                                                                     \
@@ -121,12 +133,27 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   }
 #undef SQUEEZE_DISPATCH
 #undef SQUEEZE_DISPATCH_FLAGS
+#undef SQUEEZE_DISPATCH_MODE
 
   if (vflag_fdotr) virial_fdotr_compute();
+
+  if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) {
+    switch (kind) {
+      case FormKind::OCTAVE: tau_min = smallest_relaxation_time<FormKind::OCTAVE>(); break;
+      case FormKind::A5: tau_min = smallest_relaxation_time<FormKind::A5>(); break;
+      case FormKind::A4: tau_min = smallest_relaxation_time<FormKind::A4>(); break;
+      case FormKind::B3: tau_min = smallest_relaxation_time<FormKind::B3>(); break;
+      case FormKind::EXACT: tau_min = smallest_relaxation_time<FormKind::EXACT>(); break;
+    }
+    report_stiffness();
+    diagnose_next = false;
+  }
 }
 
-template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void PairSqueezePowerlaw::eval()
+template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR, int STABLE>
+void PairSqueezePowerlaw::eval()
 {
+  const double dt = update->dt;
   const double *const *const x = atom->x;
   const double *const *const v = atom->v;
   double *const *const f = atom->f;
@@ -162,7 +189,9 @@ template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void
       if (rsq > reach * reach) continue;
 
       const double dvdx = (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
-      const double fpair = squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx);
+      const double fpair = STABLE
+          ? squeeze::pair_fpair_stable<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx, pair_mass(i, j), dt)
+          : squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx);
       const double fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
       fxtmp += fx;
       fytmp += fy;
@@ -177,6 +206,134 @@ template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void
     f[i][0] += fxtmp;
     f[i][1] += fytmp;
     f[i][2] += fztmp;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   stable mode: partners per atom (pairs inside gapcut), summed over ranks and sent to ghosts
+------------------------------------------------------------------------- */
+
+void PairSqueezePowerlaw::count_partners()
+{
+  const int nall = atom->nlocal + atom->nghost;
+  if (static_cast<int>(partners.size()) < nall) partners.resize(nall);
+  std::fill(partners.begin(), partners.begin() + nall, 0.0);
+  const double *const *const x = atom->x;
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const int stride = atom_ntypes + 1;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *const jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double reach = radius[i] + radius[j] + params[type[i] * stride + type[j]].gapcut;
+      if (dx * dx + dy * dy + dz * dz > reach * reach) continue;
+      partners[i] += 1.0;
+      partners[j] += 1.0;
+    }
+  }
+  if (force->newton_pair) squeeze_compat::reverse_comm(comm, this);
+  squeeze_compat::forward_comm(comm, this);
+}
+
+// m_eff of the stable mode, m_i m_j / (m_i z_j + m_j z_i): the reduced mass of the shares
+// m_i / z_i and m_j / z_j, so that z_i pairs on atom i never take more than its mass can give
+double PairSqueezePowerlaw::pair_mass(int i, int j) const
+{
+  const double mi = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+  const double mj = atom->rmass_flag ? atom->rmass[j] : atom->mass[atom->type[j]];
+  return mi * mj / (mi * partners[j] + mj * partners[i]);
+}
+
+int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  for (int k = 0; k < n; k++) buf[k] = partners[list_[k]];
+  return n;
+}
+
+void PairSqueezePowerlaw::unpack_forward_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) partners[first + k] = buf[k];
+}
+
+int PairSqueezePowerlaw::pack_reverse_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) buf[k] = partners[first + k];
+  return n;
+}
+
+void PairSqueezePowerlaw::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  for (int k = 0; k < n; k++) partners[list_[k]] += buf[k];
+}
+
+/* ----------------------------------------------------------------------
+   stiffness diagnostic: tau = m_eff / (dF/dV) with the pair's own reduced mass
+------------------------------------------------------------------------- */
+
+template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
+{
+  const double *const *const x = atom->x;
+  const double *const *const v = atom->v;
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const int stride = atom_ntypes + 1;
+  double tau = INFINITY;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *const jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      double del[3], dvdx = 0.0, rsq = 0.0;
+      for (int d = 0; d < 3; d++) {
+        del[d] = x[i][d] - x[j][d];
+        rsq += del[d] * del[d];
+        dvdx += (v[i][d] - v[j][d]) * del[d];
+      }
+      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
+      const double reach = radius[i] + radius[j] + p.gapcut;
+      if (rsq > reach * reach) continue;
+      squeeze::PairGeometry geo;
+      const double F = std::fabs(squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo));
+      const double speed = std::fabs(geo.vn);
+      if (speed == 0.0) continue;
+      const double mi = atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]];
+      const double mj = atom->rmass_flag ? atom->rmass[j] : atom->mass[type[j]];
+      const double damping = squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      tau = std::fmin(tau, squeeze::relaxation_time(mi * mj / (mi + mj), damping));
+    }
+  }
+  double all = tau;
+  MPI_Allreduce(&tau, &all, 1, MPI_DOUBLE, MPI_MIN, world);
+  return all;
+}
+
+// A log line at set-up and whenever tau_min moved by more than a factor of 2 since the last one;
+// one warning per run when the time step is above tau_min in the plain mode.
+void PairSqueezePowerlaw::report_stiffness()
+{
+  const double dt = update->dt;
+  pvector[0] = tau_min;
+  pvector[1] = dt / tau_min;
+  const bool moved = !(tau_min <= 2.0 * tau_reported && tau_min >= 0.5 * tau_reported);
+  if (comm->me == 0 && moved && std::isfinite(tau_min)) {
+    utils::logmesg(lmp,
+                   "pair squeeze/powerlaw: step {}: smallest pair relaxation time tau_min = {:.4g}; explicit "
+                   "steps are free of overshoot for dt < tau_min and stable for dt < 2 tau_min; "
+                   "dt = {:.4g} = {:.3g} tau_min{}\n",
+                   update->ntimestep, tau_min, dt, dt / tau_min, stable ? " (stable mode on)" : "");
+  }
+  if (moved) tau_reported = tau_min;
+  if (!stable && !dt_warned && dt > tau_min) {
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "pair squeeze/powerlaw: time step {:.4g} is above the smallest pair relaxation time "
+                     "tau_min = {:.4g} at step {} (overshoot above tau_min, instability above 2 tau_min): "
+                     "reduce the time step, raise smin or vreg, or use pair_style squeeze/powerlaw ... stable yes",
+                     dt, tau_min, update->ntimestep);
+    dt_warned = true;
   }
 }
 
@@ -196,13 +353,15 @@ void PairSqueezePowerlaw::check_radii_against_cutoff()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style squeeze/powerlaw [coeffs FILE] [form NAME]
+   pair_style squeeze/powerlaw [coeffs FILE] [form NAME] [stable yes|no] [check N]
 ------------------------------------------------------------------------- */
 
 void PairSqueezePowerlaw::settings(int narg, char **arg)
 {
   coeff_request.clear();
   form_given = false;
+  stable = false;
+  check_every = 1000;
   kind = FormKind::OCTAVE;
   int iarg = 0;
   while (iarg < narg) {
@@ -219,8 +378,21 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
       }
       if (!failure.empty()) error->all(FLERR, "pair_style squeeze/powerlaw: form: {}", failure);
       form_given = true;
+    } else if (key == "stable") {
+      const std::string value = arg[iarg + 1];
+      if (value != "yes" && value != "no")
+        error->all(FLERR, "pair_style squeeze/powerlaw: stable must be yes or no, got {}", value);
+      stable = value == "yes";
+    } else if (key == "check") {
+      check_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (check_every < 0)
+        error->all(FLERR, "pair_style squeeze/powerlaw: check must be >= 0 steps (0: at set-up only), got {}",
+                   check_every);
     } else {
-      error->all(FLERR, "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE or form NAME", key);
+      error->all(FLERR,
+                 "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE, form NAME, "
+                 "stable yes/no or check N",
+                 key);
     }
     iarg += 2;
   }
@@ -384,7 +556,15 @@ void PairSqueezePowerlaw::init_style()
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "pair squeeze/powerlaw requires ghost atoms to carry velocities: add 'comm_modify vel yes'");
 
+  if (!atom->rmass_flag && !atom->mass_setflag)
+    error->all(FLERR, "pair squeeze/powerlaw needs per-atom or per-type masses (for its relaxation times)");
+
   squeeze_compat::request_half_list(this, neighbor, instance_me);
+
+  // a new run: report the stiffness at its set-up, warn again if needed
+  diagnose_next = true;
+  dt_warned = false;
+  tau_reported = 0.0;
 
   // largest radius per type, now and as announced by fix pour / fix deposit (particles to come);
   // recomputed at every init (run, minimize), checked at every reneighbouring
@@ -472,6 +652,8 @@ void *PairSqueezePowerlaw::extract(const char *str, int &dim)
   dim = 2;
   if (strcmp(str, "K") == 0) return (void *) K;
   if (strcmp(str, "n") == 0) return (void *) nflow;
+  dim = 0;
+  if (strcmp(str, "tau_min") == 0) return (void *) &tau_min;
   return nullptr;
 }
 
@@ -488,11 +670,13 @@ void PairSqueezePowerlaw::write_restart_settings(FILE *fp)
   fwrite(coeff_request.data(), sizeof(char), len, fp);
   fwrite(&given, sizeof(int), 1, fp);
   fwrite(&k, sizeof(int), 1, fp);
+  const int mode[2] = {stable ? 1 : 0, check_every};
+  fwrite(mode, sizeof(int), 2, fp);
 }
 
 void PairSqueezePowerlaw::read_restart_settings(FILE *fp)
 {
-  int len = 0, given = 0, k = 0;
+  int len = 0, given = 0, k = 0, mode[2] = {0, 1000};
   std::vector<char> buf;
   if (comm->me == 0) {
     utils::sfread(FLERR, &len, sizeof(int), 1, fp, nullptr, error);
@@ -500,7 +684,11 @@ void PairSqueezePowerlaw::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, buf.data(), sizeof(char), len, fp, nullptr, error);
     utils::sfread(FLERR, &given, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &k, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, mode, sizeof(int), 2, fp, nullptr, error);
   }
+  MPI_Bcast(mode, 2, MPI_INT, 0, world);
+  stable = mode[0] != 0;
+  check_every = mode[1];
   MPI_Bcast(&len, 1, MPI_INT, 0, world);
   buf.resize(len + 1, '\0');
   MPI_Bcast(buf.data(), len + 1, MPI_CHAR, 0, world);

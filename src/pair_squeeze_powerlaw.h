@@ -78,7 +78,28 @@ class PairSqueezePowerlaw : public Pair {
   std::string pair_coeff_line(int i, int j) const;
   void check_radii_against_cutoff();
   squeeze::PowKind pow_kind;    // x^n evaluation, chosen in init for the n values in use
-  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void eval();
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR, int STABLE> void eval();
+
+  // stable mode (pair_style ... stable yes): partners per atom inside gapcut, so that each pair
+  // damps with its share m_i / z_i of every mass and no particle's impulses add up to overshoot
+  bool stable;
+  std::vector<double> partners;    // per atom, owned and ghost
+  void count_partners();
+  double pair_mass(int i, int j) const;    // m_eff of the stable mode
+
+  // stiffness diagnostic: smallest pair relaxation time tau = m_eff / (dF/dV), at set-up and
+  // every check_every steps (0: set-up only); pvector = {tau_min, dt / tau_min}
+  int check_every;
+  bool diagnose_next, dt_warned;
+  double tau_min, tau_reported;
+  template <squeeze::FormKind KIND> double smallest_relaxation_time();
+  void report_stiffness();
+
+ public:
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
 };
 
 }    // namespace LAMMPS_NS

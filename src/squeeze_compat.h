@@ -12,6 +12,8 @@
      `neighbor->requests[i]`; newer `neighbor->add_request(this, flags)`.
    - finding fixes by style: 2021 `modify->find_fix_by_style()` (an index); newer
      `modify->get_fix_by_style()` (a vector of Fix pointers).
+   - pair-owned per-atom communication: 2021 `comm->forward_comm_pair(pair)` and
+     `reverse_comm_pair`; newer `comm->forward_comm(pair)` and `reverse_comm`.
    The rest of the Pair API the style uses (error->all with fmt arguments, utils::numeric,
    utils::get_potential_file_path, ev_tally_xyz, single, extract, restart and data hooks) is the
    same in both.
@@ -20,6 +22,7 @@
 #ifndef SQUEEZE_COMPAT_H
 #define SQUEEZE_COMPAT_H
 
+#include "comm.h"
 #include "fix.h"
 #include "lammps.h"
 #include "modify.h"
@@ -62,6 +65,26 @@ inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify, c
   for (int i = 0; i < modify->nfix; ++i)
     if (LAMMPS_NS::utils::strmatch(modify->fix[i]->style, style)) found.push_back(modify->fix[i]);
   return found;
+#endif
+}
+
+// Pair-owned per-atom communication (Pair::pack_forward_comm etc.): 2021 names them
+// forward_comm_pair / reverse_comm_pair, newer releases overload forward_comm / reverse_comm.
+inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
+{
+#if SQUEEZE_LAMMPS_NEW_API
+  comm->forward_comm(pair);
+#else
+  comm->forward_comm_pair(pair);
+#endif
+}
+
+inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
+{
+#if SQUEEZE_LAMMPS_NEW_API
+  comm->reverse_comm(pair);
+#else
+  comm->reverse_comm_pair(pair);
 #endif
 }
 

@@ -263,28 +263,53 @@ SQUEEZE_FUNCTION double force_prefactor(double K, double n)
 // c = B^2 / (R s0)
 SQUEEZE_FUNCTION double film_parameter(double B, double R, double s0) { return (B / R) * (B / s0); }
 
+// x^n for the flow indices a scene is likely to use, chosen once per compute(): std::pow costs
+// more than the rest of a pair's force together; sqrt and products do not.
+enum class PowKind : int { GENERAL = 0, HALF = 1, ONE = 2, THREE_HALVES = 3 };
+
+template <PowKind P> SQUEEZE_FUNCTION double power_n(double x, double n)
+{
+  if (P == PowKind::HALF) return std::sqrt(x);
+  if (P == PowKind::ONE) return x;
+  if (P == PowKind::THREE_HALVES) return x * std::sqrt(x);
+  return std::pow(x, n);
+}
+
+// the PowKind that evaluates x^n exactly as written for this n (GENERAL: any n)
+inline PowKind pow_kind_for(double n)
+{
+  if (n == 0.5) return PowKind::HALF;
+  if (n == 1.0) return PowKind::ONE;
+  if (n == 1.5) return PowKind::THREE_HALVES;
+  return PowKind::GENERAL;
+}
+
 // V^n B^(n+3) / s0^(2n+1), written as (V w / s0)^n w B^2 with w = B / s0 so that SI inputs for
-// micron particles (B^(n+3) ~ 1e-36, s0^(2n+1) ~ 1e-63) stay in range, with one pow.
+// micron particles (B^(n+3) ~ 1e-36, s0^(2n+1) ~ 1e-63) stay in range, with one power.
 // Below vreg the speed law is linear, matched at vreg: V^n -> V vreg^(n-1), so that the damping
-// dF/dV stays finite as V -> 0 for n < 1 (vreg = 0: the plain power law).
+// dF/dV stays finite as V -> 0 for n < 1 (vreg = 0: the plain power law). P must match n.
+template <PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, double B, double s0)
 {
-  const double w = B / s0;
-  const double v_law = speed < vreg ? vreg : speed;
-  double g = std::pow(v_law * w / s0, n) * w * (B * B);
+  const double inv_s0 = 1.0 / s0;
+  const double w = B * inv_s0;
+  const bool linear = speed < vreg;
+  const double v_law = linear ? vreg : speed;
+  double g = power_n<P>(v_law * w * inv_s0, n) * w * (B * B);
   if (!(g < INFINITY) || (g == 0.0 && speed > 0.0)) {
     // over- or underflow of an intermediate: the same product in logarithms
     g = std::exp(n * (std::log(v_law) + std::log(w) - std::log(s0)) + std::log(w) + 2.0 * std::log(B));
   }
-  return speed < vreg ? g * (speed / vreg) : g;
+  return linear ? g * (speed / vreg) : g;
 }
 
 // Magnitude of the squeeze force (1) for approach speed `speed` >= 0:
 // prefactor = force_prefactor(K, n), f = f(n, c) with c = film_parameter(B, R, s0)
+template <PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, double vreg, double n,
                                       double B, double s0)
 {
-  return prefactor * f * geometric_factor(speed, vreg, n, B, s0);
+  return prefactor * f * geometric_factor<P>(speed, vreg, n, B, s0);
 }
 
 /* ----------------------------------------------------------------------

@@ -16,7 +16,8 @@
      V   = -(dv . del) / r                      approach speed, > 0 when the gap closes
      |F| = squeeze_force(prefactor, f(n, c), |V|, vreg, n, B, s0),  c = B^2 / (R s0)
    The force on i is F_i = fpair * del with fpair = sign(V) |F| / r: repulsive on approach,
-   attractive on separation, zero at V = 0; F_j = -F_i exactly.
+   attractive on separation, zero at V = 0; F_j = -F_i exactly. The stable mode replaces |F| by
+   the exact step of the pair's damper (squeeze_core.h, "Stiffness and stable time integration").
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_PAIR_H
@@ -55,57 +56,64 @@ template <FormKind KIND> SQUEEZE_FUNCTION double pair_film_integral(const FilmFo
 // Effective radius R = 2 R1 R2 / (R1 + R2)
 SQUEEZE_FUNCTION double effective_radius(double radi, double radj) { return 2.0 * radi * radj / (radi + radj); }
 
-// x^n for the flow indices a scene is likely to use, chosen once per compute(): std::pow costs
-// more than the rest of a pair's force together; sqrt and products do not.
-enum class PowKind : int { GENERAL = 0, HALF = 1, ONE = 2, THREE_HALVES = 3 };
+// What a pair's force depends on besides the parameters; filled by pair_force().
+struct PairGeometry {
+  double rinv = 0.0;     // 1 / r
+  double vn = 0.0;       // approach speed, > 0 when the gap closes
+  double gap = 0.0;      // surface gap r - R1 - R2 (negative on overlap)
+  double floor = 0.0;    // gaps are evaluated at no less than this: max(smin, SMIN_FLOOR R)
+};
 
-template <PowKind P> SQUEEZE_FUNCTION double power_n(double x, double n)
-{
-  if (P == PowKind::HALF) return std::sqrt(x);
-  if (P == PowKind::ONE) return x;
-  if (P == PowKind::THREE_HALVES) return x * std::sqrt(x);
-  return std::pow(x, n);
-}
-
-// the PowKind that evaluates x^n exactly as written for this n (GENERAL: any n)
-inline PowKind pow_kind_for(double n)
-{
-  if (n == 0.5) return PowKind::HALF;
-  if (n == 1.0) return PowKind::ONE;
-  if (n == 1.5) return PowKind::THREE_HALVES;
-  return PowKind::GENERAL;
-}
-
-// fpair such that the force on i is fpair * (x_i - x_j), for a pair already known to be inside
+// Signed force magnitude (> 0 repulsive: on approach) for a pair already known to be inside
 // gapcut; r: centre distance, dvdx = (v_i - v_j) . (x_i - x_j). P must match p.n (or GENERAL).
-// The product is squeeze_force() of the core with its divisions shared (1/s0 once): four
-// independent divisions per pair instead of seven (merging them into fewer reciprocals lengthens
-// the dependency chain and measured slower); where an intermediate over- or underflows, the
-// core's geometric_factor() (logarithms) decides.
+template <FormKind KIND, PowKind P = PowKind::GENERAL>
+SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, double radj, double dvdx,
+                                   PairGeometry &geo)
+{
+  geo.rinv = 1.0 / r;
+  geo.vn = -dvdx * geo.rinv;
+  const double rsum = radi + radj;
+  const double R = 2.0 * radi * radj / rsum;    // effective_radius()
+  geo.gap = r - rsum;
+  geo.floor = p.smin > SMIN_FLOOR * R ? p.smin : SMIN_FLOOR * R;
+  if (geo.vn == 0.0) return 0.0;
+  const double s0 = geo.gap > geo.floor ? geo.gap : geo.floor;
+  const double B = p.film_abs + p.film_rel * R;
+  // c = film_parameter(B, R, s0); 1/s0 is shared with geometric_factor() (the same expression, so
+  // the compiler computes it once): four divisions per pair in all
+  const double inv_s0 = 1.0 / s0;
+  const double f = pair_film_integral<KIND>(p.form, (B * inv_s0) * (B / R));
+  const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
+  const double F = squeeze_force<P>(p.prefactor, f, speed, p.vreg, p.n, B, s0);
+  return geo.vn > 0.0 ? F : -F;
+}
+
+// fpair such that the force on i is fpair * (x_i - x_j): the plain force
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, double radj, double dvdx)
 {
-  const double rinv = 1.0 / r;
-  const double vn = -dvdx * rinv;    // approach speed
-  if (vn == 0.0) return 0.0;
-  const double rsum = radi + radj;
-  const double R = 2.0 * radi * radj / rsum;
-  const double gap = r - rsum;
-  const double floor = p.smin > SMIN_FLOOR * R ? p.smin : SMIN_FLOOR * R;
-  const double s0 = gap > floor ? gap : floor;
-  const double B = p.film_abs + p.film_rel * R;
-  const double inv_s0 = 1.0 / s0;
-  const double w = B * inv_s0;       // B / s0
-  const double c = w * (B / R);      // film_parameter(B, R, s0)
-  const double f = pair_film_integral<KIND>(p.form, c);
-  const double speed = vn > 0.0 ? vn : -vn;
-  const bool linear = speed < p.vreg;
-  // geometric_factor(speed, vreg, n, B, s0) = (V w / s0)^n w B^2, linear below vreg
-  double g = power_n<P>((linear ? p.vreg : speed) * w * inv_s0, p.n) * w * (B * B);
-  if (!(g < INFINITY) || g == 0.0) g = geometric_factor(speed, p.vreg, p.n, B, s0);
-  else if (linear) g *= speed / p.vreg;
-  const double F = p.prefactor * f * g;
-  return (vn > 0.0 ? F : -F) * rinv;
+  PairGeometry geo;
+  return pair_force<KIND, P>(p, r, radi, radj, dvdx, geo) * geo.rinv;
+}
+
+// fpair of the stable mode: the plain force replaced by the exact step of the pair's damper at
+// its gap (stable_damping_force), and, on approach, raised where needed so that the next drift
+// leaves at least half of min(gap, floor) (gap_guard_force). m_eff: the pair's share of the two
+// masses; dt: the time step. Overlapping pairs (gap <= 0) are left to the contact model.
+template <FormKind KIND, PowKind P = PowKind::GENERAL>
+SQUEEZE_FUNCTION double pair_fpair_stable(const PairParams &p, double r, double radi, double radj, double dvdx,
+                                          double m_eff, double dt)
+{
+  PairGeometry geo;
+  const double F = pair_force<KIND, P>(p, r, radi, radj, dvdx, geo);
+  if (F == 0.0) return 0.0;
+  const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
+  double Fs = stable_damping_force(F > 0.0 ? F : -F, speed, p.n, p.vreg, m_eff, dt);
+  if (geo.vn > 0.0 && geo.gap > 0.0) {
+    const double keep = 0.5 * (geo.gap < geo.floor ? geo.gap : geo.floor);
+    Fs = gap_guard_force(Fs, speed, geo.gap, keep, m_eff, dt);
+  }
+  return (geo.vn > 0.0 ? Fs : -Fs) * geo.rinv;
 }
 
 }    // namespace squeeze

@@ -1,0 +1,94 @@
+/* Exact two-sphere trajectories for the stability checks: the relative normal motion of two
+   spheres under a constant approaching load F0,
+     ds/dt = -V,   m_eff dV/dt = F0 - F_squeeze(s, V),
+   integrated by classical RK4 with a step far below the pair's relaxation time (adaptive), using
+   the reference f(n, c). Independent of LAMMPS and of the stable mode it checks.
+   SPDX-License-Identifier: GPL-2.0-or-later */
+#ifndef SQUEEZE_TWO_SPHERE_ODE_H
+#define SQUEEZE_TWO_SPHERE_ODE_H
+
+#include "squeeze_pair.h"
+
+#include <cmath>
+#include <vector>
+
+namespace squeeze_test {
+
+struct TwoSpheres {
+  double K = 1.0, n = 1.0;         // fluid
+  double R1 = 1.0, R2 = 1.0;       // radii
+  double m1 = 1.0, m2 = 1.0;       // masses
+  double smin = 0.0, vreg = 0.0;   // as in pair_coeff (smin: the evaluated gap's floor)
+  double film_ratio = 1.0;         // B = film_ratio * R (immersed: 1)
+  double F0 = 0.0;                 // load pushing the spheres together
+
+  double m_eff() const { return m1 * m2 / (m1 + m2); }
+  double R() const { return squeeze::effective_radius(R1, R2); }
+
+  // signed squeeze force on the relative motion (> 0 opposes approach V > 0)
+  double squeeze(double s, double V) const
+  {
+    const double R = this->R(), B = film_ratio * R;
+    const double floor = std::fmax(smin, squeeze::SMIN_FLOOR * R);
+    const double s0 = std::fmax(s, floor);
+    const double f = squeeze::film_integral_reference(n, squeeze::film_parameter(B, R, s0));
+    const double F = squeeze::squeeze_force(squeeze::force_prefactor(K, n), f, std::fabs(V), vreg, n, B, s0);
+    return V >= 0 ? F : -F;
+  }
+
+  // relaxation time m_eff / (dF/dV) at (s, V), by a centred difference
+  double tau(double s, double V) const
+  {
+    const double h = 1e-6 * std::fmax(std::fabs(V), 1e-300);
+    const double d = (squeeze(s, V + h) - squeeze(s, std::fmax(V - h, 0.0))) / (V + h - std::fmax(V - h, 0.0));
+    return m_eff() / d;
+  }
+
+  // terminal approach speed at gap s, where the squeeze force balances the load (bisection)
+  double terminal_speed(double s) const
+  {
+    double lo = 0.0, hi = 1.0;
+    while (squeeze(s, hi) < F0) hi *= 2.0;
+    for (int k = 0; k < 200; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (squeeze(s, mid) < F0 ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  }
+
+  // gap and speed at the times `at` (ascending), from (s, V) at t = 0
+  std::vector<double> gaps(double s, double V, const std::vector<double> &at,
+                           std::vector<double> *speeds = nullptr) const
+  {
+    std::vector<double> out;
+    double t = 0.0;
+    const double m = m_eff();
+    auto rhs = [&](double ss, double vv, double &ds, double &dv) {
+      ds = -vv;
+      dv = (F0 - squeeze(ss, vv)) / m;
+    };
+    for (double target : at) {
+      while (t < target) {
+        const double tau_now = std::fabs(tau(s, std::fmax(std::fabs(V), 1e-12)));
+        double h = std::fmin(0.02 * tau_now, target - t);
+        h = std::fmin(h, 1e-3 * std::fmax(s, 1e-12) / std::fmax(std::fabs(V), 1e-300));
+        if (!(h > 0)) h = target - t;
+        double k1s, k1v, k2s, k2v, k3s, k3v, k4s, k4v;
+        rhs(s, V, k1s, k1v);
+        rhs(s + 0.5 * h * k1s, V + 0.5 * h * k1v, k2s, k2v);
+        rhs(s + 0.5 * h * k2s, V + 0.5 * h * k2v, k3s, k3v);
+        rhs(s + h * k3s, V + h * k3v, k4s, k4v);
+        s += h * (k1s + 2 * k2s + 2 * k3s + k4s) / 6;
+        V += h * (k1v + 2 * k2v + 2 * k3v + k4v) / 6;
+        t += h;
+      }
+      out.push_back(s);
+      if (speeds) speeds->push_back(V);
+    }
+    return out;
+  }
+};
+
+}    // namespace squeeze_test
+
+#endif
