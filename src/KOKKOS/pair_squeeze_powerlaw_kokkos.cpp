@@ -36,7 +36,7 @@ using squeeze::PowKind;
 template <class DeviceType>
 PairSqueezePowerlawKokkos<DeviceType>::PairSqueezePowerlawKokkos(LAMMPS *lmp) :
     PairSqueezePowerlaw(lmp), dup_rows(0), neighflag(HALF), nlocal(0), nall(0),
-    scatter_request(SqueezeCanDuplicate<DeviceType>::value ? SQUEEZE_SCATTER_DUPLICATED : SQUEEZE_SCATTER_ATOMIC),
+    scatter_request(SqueezeThreads<DeviceType>::available ? SQUEEZE_SCATTER_PRIVATE : SQUEEZE_SCATTER_ATOMIC),
     scatter_given(false)
 {
   kokkosable = 1;
@@ -65,12 +65,14 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::settings
   std::vector<char *> rest;
   for (int iarg = 0; iarg < narg; iarg++) {
     if (strcmp(arg[iarg], "scatter") == 0) {
-      if (iarg + 1 >= narg) error->all(FLERR, "pair_style squeeze/powerlaw/kk: scatter needs atomic or duplicated");
+      if (iarg + 1 >= narg)
+        error->all(FLERR, "pair_style squeeze/powerlaw/kk: scatter needs private, duplicated or atomic");
       const std::string how = arg[iarg + 1];
       if (how == "atomic") scatter_request = SQUEEZE_SCATTER_ATOMIC;
       else if (how == "duplicated") scatter_request = SQUEEZE_SCATTER_DUPLICATED;
+      else if (how == "private") scatter_request = SQUEEZE_SCATTER_PRIVATE;
       else
-        error->all(FLERR, "pair_style squeeze/powerlaw/kk: scatter {}: expected atomic or duplicated", how);
+        error->all(FLERR, "pair_style squeeze/powerlaw/kk: scatter {}: expected private, duplicated or atomic", how);
       scatter_given = true;
       iarg++;
     } else {
@@ -101,10 +103,11 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
   const bool device = std::is_same<DeviceType, LMPDeviceType>::value;
   squeeze_compat::kokkos_list_request(this, neighbor, host, device, neighflag == FULL);
 
-  if (scatter_given && scatter_request == SQUEEZE_SCATTER_DUPLICATED && !SqueezeCanDuplicate<DeviceType>::value &&
-      comm->me == 0)
-    error->warning(FLERR, "pair_style squeeze/powerlaw/kk: scatter duplicated needs a CPU thread back end; "
-                          "using atomic updates");
+  if (scatter_given && comm->me == 0 &&
+      ((scatter_request == SQUEEZE_SCATTER_DUPLICATED && !SqueezeCanDuplicate<DeviceType>::value) ||
+       (scatter_request == SQUEEZE_SCATTER_PRIVATE && !SqueezeThreads<DeviceType>::available)))
+    error->warning(FLERR, "pair_style squeeze/powerlaw/kk: scatter {} needs the OpenMP back end; using atomic updates",
+                   scatter_request == SQUEEZE_SCATTER_PRIVATE ? "private" : "duplicated");
 
   // per-type-pair parameters (filled by init_one) and the largest radius per type, on the device
   const int nt = atom->ntypes;
@@ -245,6 +248,9 @@ void PairSqueezePowerlawKokkos<DeviceType>::dispatch(EV_FLOAT &ev)
   } else if (neighflag == HALF) {
     if (newton) launch<KIND, POW, HALF, 1, SQUEEZE_SCATTER_ATOMIC>(ev);
     else launch<KIND, POW, HALF, 0, SQUEEZE_SCATTER_ATOMIC>(ev);
+  } else if (scatter_request == SQUEEZE_SCATTER_PRIVATE && SqueezeThreads<DeviceType>::available) {
+    if (newton) launch<KIND, POW, HALFTHREAD, 1, SQUEEZE_SCATTER_PRIVATE>(ev);
+    else launch<KIND, POW, HALFTHREAD, 0, SQUEEZE_SCATTER_PRIVATE>(ev);
   } else if (scatter_request == SQUEEZE_SCATTER_DUPLICATED && SqueezeCanDuplicate<DeviceType>::value) {
     if (newton) launch<KIND, POW, HALFTHREAD, 1, SQUEEZE_SCATTER_DUPLICATED>(ev);
     else launch<KIND, POW, HALFTHREAD, 0, SQUEEZE_SCATTER_DUPLICATED>(ev);
@@ -265,14 +271,18 @@ void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
     Tally kernel;
     fill_kernel(kernel);
     scatter_begin(kernel.dup_f);
+    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) private_begin(kernel);
     Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, inum), kernel, ev);
     scatter_end(kernel.dup_f);
+    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) private_end();
   } else {
     Plain kernel;
     fill_kernel(kernel);
     scatter_begin(kernel.dup_f);
+    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) private_begin(kernel);
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, inum), kernel);
     scatter_end(kernel.dup_f);
+    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) private_end();
   }
 }
 
@@ -327,12 +337,51 @@ void PairSqueezePowerlawKokkos<DeviceType>::scatter_end(ForceScatterDuplicated &
   Kokkos::Experimental::contribute(f_rows, sf);
 }
 
+// Copies for threads 1.. (thread 0 writes f): made again when the thread count changes or the
+// atom count outgrows them (zero on allocation), kept zero between steps by private_end().
+template <class DeviceType>
+template <class Kernel>
+void PairSqueezePowerlawKokkos<DeviceType>::private_begin(Kernel &kernel)
+{
+  const int copies = SqueezeThreads<DeviceType>::count() - 1;
+  if (static_cast<int>(d_fcopies.extent(0)) != copies || static_cast<int>(d_fcopies.extent(1)) < nall)
+    d_fcopies = Kokkos::View<F_FLOAT **[3], Kokkos::LayoutRight, DeviceType>("pair:squeeze:fcopies", copies,
+                                                                             nall + nall / 16 + 64);
+  if (f.stride(0) != 3) error->one(FLERR, "pair_style squeeze/powerlaw/kk: scatter private needs a row-major f");
+  kernel.f_own = f.data();
+  kernel.f_copies = d_fcopies.data();
+  kernel.copy_stride = d_fcopies.stride(0);
+}
+
+namespace {
+template <class DeviceType> struct SqueezeFoldCopies {
+  typedef DeviceType device_type;
+  typename ArrayTypes<DeviceType>::t_f_array f;
+  Kokkos::View<F_FLOAT **[3], Kokkos::LayoutRight, DeviceType> copies;
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const
+  {
+    for (int c = 0; c < static_cast<int>(copies.extent(0)); c++)
+      for (int k = 0; k < 3; k++) {
+        f(i, k) += copies(c, i, k);
+        copies(c, i, k) = 0.0;
+      }
+  }
+};
+}    // namespace
+
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::private_end()
+{
+  if (d_fcopies.extent(0) == 0) return;
+  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nall), SqueezeFoldCopies<DeviceType>{f, d_fcopies});
+}
+
 template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::memory_usage()
 {
   double bytes = PairSqueezePowerlaw::memory_usage();
   bytes += static_cast<double>(k_params.extent(0) * k_params.extent(1)) * sizeof(squeeze::PairParams);
   for (const auto &entry : d_cells) bytes += static_cast<double>(entry.second.extent(0)) * sizeof(double);
   if (dup_rows) bytes += 3.0 * dup_rows * sizeof(F_FLOAT) * DeviceType::concurrency();
+  bytes += static_cast<double>(d_fcopies.size()) * sizeof(F_FLOAT);
   return bytes;
 }
 

@@ -10,8 +10,12 @@
 
    Scatter of the force on j (half lists):
      HALF        one thread: plain writes
-     HALFTHREAD  several threads: duplicated (one force copy per thread, summed after the loop;
-                 default on OpenMP) or atomic (pair_style keyword `scatter atomic`; always on GPUs)
+     HALFTHREAD  several threads, pair_style keyword scatter:
+                   private (default on OpenMP): thread 0 adds into f itself, every other thread
+                     into its own copy, folded into f (and zeroed) after the loop over nall rows;
+                   duplicated: Kokkos::ScatterView with one copy per thread (all copies zeroed
+                     and summed into f every step);
+                   atomic: atomic adds into f (always so on GPUs)
      FULL        each pair twice, no writes to j (package kokkos neigh full)
 ------------------------------------------------------------------------- */
 
@@ -41,7 +45,7 @@ PairStyle(squeeze/powerlaw/kk/host,PairSqueezePowerlawKokkos<LMPHostType>);
 namespace LAMMPS_NS {
 
 // how concurrent force updates on j are resolved for HALFTHREAD lists
-enum : int { SQUEEZE_SCATTER_ATOMIC = 0, SQUEEZE_SCATTER_DUPLICATED = 1 };
+enum : int { SQUEEZE_SCATTER_ATOMIC = 0, SQUEEZE_SCATTER_DUPLICATED = 1, SQUEEZE_SCATTER_PRIVATE = 2 };
 
 // thread-private force copies only make sense for CPU thread back ends
 template <class ExecSpace> struct SqueezeCanDuplicate {
@@ -55,6 +59,20 @@ template <> struct SqueezeCanDuplicate<Kokkos::OpenMP> {
 #ifdef KOKKOS_ENABLE_THREADS
 template <> struct SqueezeCanDuplicate<Kokkos::Threads> {
   static constexpr bool value = true;
+};
+#endif
+
+// thread rank and count inside a parallel region, for SQUEEZE_SCATTER_PRIVATE (OpenMP only)
+template <class ExecSpace> struct SqueezeThreads {
+  static constexpr bool available = false;
+  static int count() { return 1; }
+  KOKKOS_INLINE_FUNCTION static int rank() { return 0; }
+};
+#ifdef KOKKOS_ENABLE_OPENMP
+template <> struct SqueezeThreads<Kokkos::OpenMP> {
+  static constexpr bool available = true;
+  static int count() { return Kokkos::OpenMP::impl_thread_pool_size(); }
+  KOKKOS_INLINE_FUNCTION static int rank() { return Kokkos::OpenMP::impl_thread_pool_rank(); }
 };
 #endif
 
@@ -110,6 +128,11 @@ struct PairSqueezePowerlawKernel {
   typename AT::t_int_1d_randomread d_ilist;
   typename AT::t_int_1d_randomread d_numneigh;
   typename SqueezeParamsDual<DeviceType>::t_dev_const params;
+  // SQUEEZE_SCATTER_PRIVATE: thread 0 writes f (f_own), thread t > 0 the copy at f_copies +
+  // (t - 1) * copy_stride; both row-major (rows, 3)
+  F_FLOAT *f_own = nullptr;
+  F_FLOAT *f_copies = nullptr;
+  std::size_t copy_stride = 0;
   int nlocal;
   int vflag_global, vflag_atom;
 
@@ -127,6 +150,11 @@ struct PairSqueezePowerlawKernel {
   void pair_loop(const int ii, EV_FLOAT &ev) const
   {
     auto a_f = dup_f.template access<typename scatter::contribution>();
+    F_FLOAT *f_mine = f_own;
+    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) {
+      const int t = SqueezeThreads<DeviceType>::rank();
+      if (t > 0) f_mine = f_copies + (t - 1) * copy_stride;
+    }
 
     const int i = d_ilist[ii];
     const X_FLOAT xtmp = x(i, 0), ytmp = x(i, 1), ztmp = x(i, 2);
@@ -154,15 +182,27 @@ struct PairSqueezePowerlawKernel {
       fytmp += fy;
       fztmp += fz;
       if (NEIGHFLAG != FULL && (NEWTON_PAIR || j < nlocal)) {
-        a_f(j, 0) -= fx;
-        a_f(j, 1) -= fy;
-        a_f(j, 2) -= fz;
+        if (SCATTER == SQUEEZE_SCATTER_PRIVATE) {
+          f_mine[3 * j] -= fx;
+          f_mine[3 * j + 1] -= fy;
+          f_mine[3 * j + 2] -= fz;
+        } else {
+          a_f(j, 0) -= fx;
+          a_f(j, 1) -= fy;
+          a_f(j, 2) -= fz;
+        }
       }
       if (EVFLAG) tally(ev, i, j, fx, fy, fz, delx, dely, delz);
     }
-    a_f(i, 0) += fxtmp;
-    a_f(i, 1) += fytmp;
-    a_f(i, 2) += fztmp;
+    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) {
+      f_mine[3 * i] += fxtmp;
+      f_mine[3 * i + 1] += fytmp;
+      f_mine[3 * i + 2] += fztmp;
+    } else {
+      a_f(i, 0) += fxtmp;
+      a_f(i, 1) += fytmp;
+      a_f(i, 2) += fztmp;
+    }
   }
 
   // Virial of one pair, as Pair::ev_tally_xyz of the CPU style: full lists see each pair twice
@@ -240,6 +280,10 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   void scatter_end(ForceScatterDirect &);
   void scatter_begin(ForceScatterDuplicated &);
   void scatter_end(ForceScatterDuplicated &);
+  // SQUEEZE_SCATTER_PRIVATE: copies for threads 1.., (threads - 1, rows >= nall, 3), zero between steps
+  Kokkos::View<F_FLOAT **[3], Kokkos::LayoutRight, DeviceType> d_fcopies;
+  template <class Kernel> void private_begin(Kernel &kernel);
+  void private_end();
 
   int neighflag;
   int nlocal, nall;

@@ -13,7 +13,8 @@
           of the per-atom virial (compute stress/atom) to 1e-13 of their largest component;
      3. restarts the Kokkos run from its restart file: forces as the reference.
    Variants: half list (package kokkos default), full list (neigh full) and, with several
-   threads, the atomic scatter (pair_style ... scatter atomic) besides the default duplicated one.
+   threads, the scatter methods duplicated and atomic (pair_style ... scatter X) besides the
+   default (private).
    Kokkos can be initialised once per process, so the thread count is fixed per run of this
    program: SQUEEZE_KK_THREADS (default 1); ctest runs it with 1 and 2 threads.
    The `form exact` case must fail with the Kokkos style's error message.
@@ -75,8 +76,10 @@ std::vector<Variant> kokkos_variants()
   const std::string t = std::to_string(kokkos_threads());
   std::vector<Variant> all = {{"kk t" + t + " half", {"-k", "on", "t", t, "-sf", "kk"}, ""},
                               {"kk t" + t + " full", {"-k", "on", "t", t, "-sf", "kk", "-pk", "kokkos", "neigh", "full"}, ""}};
-  if (kokkos_threads() > 1)
+  if (kokkos_threads() > 1) {
+    all.push_back({"kk t" + t + " half, scatter duplicated", {"-k", "on", "t", t, "-sf", "kk"}, " scatter duplicated"});
     all.push_back({"kk t" + t + " half, scatter atomic", {"-k", "on", "t", t, "-sf", "kk"}, " scatter atomic"});
+  }
   return all;
 }
 
