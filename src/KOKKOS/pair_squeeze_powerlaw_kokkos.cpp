@@ -93,6 +93,11 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
                "available with Kokkos; use the CPU style (no -sf kk, or pair_style squeeze/powerlaw) "
                "for form exact, or a coefficient-file form (default: OCTAVE, relative error < 1e-12)");
 
+  if (stable)
+    error->all(FLERR,
+               "pair_style squeeze/powerlaw/kk: stable yes is not available with Kokkos yet; use the CPU "
+               "style (pair_style squeeze/powerlaw, no -sf kk) for the stable mode");
+
   PairSqueezePowerlaw::init_style();
 
   // the CPU class made a plain half list request; make it a Kokkos one, half or full
