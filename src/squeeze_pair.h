@@ -46,11 +46,17 @@ struct PairParams {
   FilmForm form;             // f(n, c) evaluator for this n
 };
 
-// f(n, c) for the form chosen at compile time; EXACT is the host-only reference evaluator.
+// f(n, c) for the form chosen at compile time. EXACT, the host-only reference evaluator, is a
+// specialisation of its own, so that a device build never sees a call to host code.
+template <FormKind KIND> struct PairFilmIntegral {
+  SQUEEZE_FUNCTION static double eval(const FilmForm &form, double c) { return film_integral<KIND>(form, c); }
+};
+template <> struct PairFilmIntegral<FormKind::EXACT> {
+  static double eval(const FilmForm &form, double c) { return film_integral_reference(form.n, c); }
+};
 template <FormKind KIND> SQUEEZE_FUNCTION double pair_film_integral(const FilmForm &form, double c)
 {
-  if (KIND == FormKind::EXACT) return film_integral_reference(form.n, c);
-  return film_integral<KIND>(form, c);
+  return PairFilmIntegral<KIND>::eval(form, c);
 }
 
 // Effective radius R = 2 R1 R2 / (R1 + R2)
