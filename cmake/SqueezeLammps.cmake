@@ -20,7 +20,7 @@ set(BUILD_SHARED_LIBS OFF CACHE BOOL "")
 
 # Link our LAMMPS-facing sources into the tree, where LAMMPS's CMake globs sources and registers
 # styles. The physics core and file reader stay here and are found through the include path.
-set(_links src/pair_squeeze_powerlaw.cpp src/pair_squeeze_powerlaw.h)
+set(_links src/pair_squeeze_powerlaw.cpp src/pair_squeeze_powerlaw.h src/fix_squeeze_stable.cpp src/fix_squeeze_stable.h)
 if(SQUEEZE_KOKKOS)
   list(APPEND _links src/KOKKOS/pair_squeeze_powerlaw_kokkos.cpp src/KOKKOS/pair_squeeze_powerlaw_kokkos.h)
 endif()

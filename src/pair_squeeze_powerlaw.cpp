@@ -49,8 +49,9 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
   pvector = new double[nextra];
   pvector[0] = INFINITY;
   pvector[1] = 0.0;
-  comm_forward = 1;    // partner counts of the stable mode
-  comm_reverse = 1;
+  comm_forward = 3;    // stable mode: partner counts, accelerations, lubrication forces
+  comm_reverse = 3;
+  comm_data = CommData::PARTNERS;
   single_enable = 1;
   restartinfo = 1;
   writedata = 1;
@@ -60,6 +61,7 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
 PairSqueezePowerlaw::~PairSqueezePowerlaw()
 {
   delete[] pvector;
+  if (!copymode && modify->find_fix("SQUEEZE_STABLE") >= 0) modify->delete_fix("SQUEEZE_STABLE");
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -103,7 +105,7 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   if (neighbor->ago == 0) check_radii_against_cutoff();
 
   const bool newton = force->newton_pair != 0;
-  if (stable) count_partners();
+  if (stable) count_partners();    // also clears the per-atom lubrication forces
   // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
   // x virial/energy tally x newton
 #define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON)   \
@@ -135,6 +137,10 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
 #undef SQUEEZE_DISPATCH_FLAGS
 #undef SQUEEZE_DISPATCH_MODE
 
+  if (stable && force->newton_pair) {
+    comm_data = CommData::LUBRICATION;
+    squeeze_compat::reverse_comm(comm, this);
+  }
   if (vflag_fdotr) virial_fdotr_compute();
 
   if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) {
@@ -153,7 +159,7 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
 template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR, int STABLE>
 void PairSqueezePowerlaw::eval()
 {
-  const double dt = update->dt;
+  double *const lub = STABLE ? lubrication.data() : nullptr;
   const double *const *const x = atom->x;
   const double *const *const v = atom->v;
   double *const *const f = atom->f;
@@ -189,9 +195,7 @@ void PairSqueezePowerlaw::eval()
       if (rsq > reach * reach) continue;
 
       const double dvdx = (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
-      const double fpair = STABLE
-          ? squeeze::pair_fpair_stable<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx, pair_mass(i, j), dt)
-          : squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx);
+      const double fpair = squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx);
       const double fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
       fxtmp += fx;
       fytmp += fy;
@@ -200,12 +204,22 @@ void PairSqueezePowerlaw::eval()
         f[j][0] -= fx;
         f[j][1] -= fy;
         f[j][2] -= fz;
+        if (STABLE) {
+          lub[3 * j] -= fx;
+          lub[3 * j + 1] -= fy;
+          lub[3 * j + 2] -= fz;
+        }
       }
       if (EVFLAG) ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fx, fy, fz, delx, dely, delz);
     }
     f[i][0] += fxtmp;
     f[i][1] += fytmp;
     f[i][2] += fztmp;
+    if (STABLE) {
+      lub[3 * i] += fxtmp;
+      lub[3 * i + 1] += fytmp;
+      lub[3 * i + 2] += fztmp;
+    }
   }
 }
 
@@ -216,8 +230,13 @@ void PairSqueezePowerlaw::eval()
 void PairSqueezePowerlaw::count_partners()
 {
   const int nall = atom->nlocal + atom->nghost;
-  if (static_cast<int>(partners.size()) < nall) partners.resize(nall);
+  if (static_cast<int>(partners.size()) < nall) {
+    partners.resize(nall);
+    lubrication.resize(3 * static_cast<std::size_t>(nall));
+    accel.resize(3 * static_cast<std::size_t>(nall));
+  }
   std::fill(partners.begin(), partners.begin() + nall, 0.0);
+  std::fill(lubrication.begin(), lubrication.begin() + 3 * nall, 0.0);
   const double *const *const x = atom->x;
   const double *const radius = atom->radius;
   const int *const type = atom->type;
@@ -234,8 +253,90 @@ void PairSqueezePowerlaw::count_partners()
       partners[j] += 1.0;
     }
   }
+  comm_data = CommData::PARTNERS;
   if (force->newton_pair) squeeze_compat::reverse_comm(comm, this);
   squeeze_compat::forward_comm(comm, this);
+}
+
+// Called by fix SQUEEZE_STABLE after every other force: the implicit correction of every pair.
+void PairSqueezePowerlaw::apply_stable_correction()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  double **f = atom->f;
+  // non-lubrication acceleration of the owned atoms, sent to the ghosts
+  for (int i = 0; i < nlocal; i++) {
+    const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+    for (int d = 0; d < 3; d++) accel[3 * i + d] = (f[i][d] - lubrication[3 * i + d]) / m;
+  }
+  comm_data = CommData::ACCEL;
+  squeeze_compat::forward_comm(comm, this);
+  // lubrication[] now collects the corrections (owned and ghost), summed to the owners
+  std::fill(lubrication.begin(), lubrication.begin() + 3 * nall, 0.0);
+  const bool newton = force->newton_pair != 0;
+#define SQUEEZE_STABLE_NEWTON(KIND, POW)            \
+  if (newton) stable_correction<KIND, POW, 1>();    \
+  else stable_correction<KIND, POW, 0>();
+  switch (kind) {
+    case FormKind::OCTAVE:
+      switch (pow_kind) {
+        case squeeze::PowKind::HALF: SQUEEZE_STABLE_NEWTON(FormKind::OCTAVE, squeeze::PowKind::HALF); break;
+        case squeeze::PowKind::ONE: SQUEEZE_STABLE_NEWTON(FormKind::OCTAVE, squeeze::PowKind::ONE); break;
+        case squeeze::PowKind::THREE_HALVES:
+          SQUEEZE_STABLE_NEWTON(FormKind::OCTAVE, squeeze::PowKind::THREE_HALVES);
+          break;
+        case squeeze::PowKind::GENERAL: SQUEEZE_STABLE_NEWTON(FormKind::OCTAVE, squeeze::PowKind::GENERAL); break;
+      }
+      break;
+    case FormKind::A5: SQUEEZE_STABLE_NEWTON(FormKind::A5, squeeze::PowKind::GENERAL); break;
+    case FormKind::A4: SQUEEZE_STABLE_NEWTON(FormKind::A4, squeeze::PowKind::GENERAL); break;
+    case FormKind::B3: SQUEEZE_STABLE_NEWTON(FormKind::B3, squeeze::PowKind::GENERAL); break;
+    case FormKind::EXACT: SQUEEZE_STABLE_NEWTON(FormKind::EXACT, squeeze::PowKind::GENERAL); break;
+  }
+#undef SQUEEZE_STABLE_NEWTON
+  if (newton) {
+    comm_data = CommData::LUBRICATION;
+    squeeze_compat::reverse_comm(comm, this);
+  }
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < 3; d++) f[i][d] += lubrication[3 * i + d];
+}
+
+template <FormKind KIND, squeeze::PowKind POW, int NEWTON_PAIR> void PairSqueezePowerlaw::stable_correction()
+{
+  const double *const *const x = atom->x;
+  const double *const *const v = atom->v;
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int stride = atom_ntypes + 1;
+  const double dt = update->dt;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *const jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      double del[3], rsq = 0.0, dvdx = 0.0, a_rel = 0.0;
+      for (int d = 0; d < 3; d++) {
+        del[d] = x[i][d] - x[j][d];
+        rsq += del[d] * del[d];
+        dvdx += (v[i][d] - v[j][d]) * del[d];
+        a_rel += (accel[3 * i + d] - accel[3 * j + d]) * del[d];
+      }
+      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
+      const double reach = radius[i] + radius[j] + p.gapcut;
+      if (rsq > reach * reach) continue;
+      const double r = std::sqrt(rsq);
+      const double mi = atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]];
+      const double mj = atom->rmass_flag ? atom->rmass[j] : atom->mass[type[j]];
+      // approach acceleration from everything but lubrication: -(a_i - a_j) . del / r
+      const double dfpair = squeeze::pair_stable_correction<KIND, POW>(
+          p, r, radius[i], radius[j], dvdx, -a_rel / r, pair_mass(i, j), mi * mj / (mi + mj), dt);
+      for (int d = 0; d < 3; d++) {
+        lubrication[3 * i + d] += dfpair * del[d];
+        if (NEWTON_PAIR || j < nlocal) lubrication[3 * j + d] -= dfpair * del[d];
+      }
+    }
+  }
 }
 
 // m_eff of the stable mode, m_i m_j / (m_i z_j + m_j z_i): the reduced mass of the shares
@@ -247,26 +348,48 @@ double PairSqueezePowerlaw::pair_mass(int i, int j) const
   return mi * mj / (mi * partners[j] + mj * partners[i]);
 }
 
+// forward: partner counts (1 value) or accelerations (3); reverse: partner counts (1) or
+// lubrication forces / corrections (3)
 int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
-  for (int k = 0; k < n; k++) buf[k] = partners[list_[k]];
-  return n;
+  if (comm_data == CommData::PARTNERS) {
+    for (int k = 0; k < n; k++) buf[k] = partners[list_[k]];
+    return n;
+  }
+  for (int k = 0; k < n; k++)
+    for (int d = 0; d < 3; d++) buf[3 * k + d] = accel[3 * list_[k] + d];
+  return 3 * n;
 }
 
 void PairSqueezePowerlaw::unpack_forward_comm(int n, int first, double *buf)
 {
-  for (int k = 0; k < n; k++) partners[first + k] = buf[k];
+  if (comm_data == CommData::PARTNERS) {
+    for (int k = 0; k < n; k++) partners[first + k] = buf[k];
+    return;
+  }
+  for (int k = 0; k < n; k++)
+    for (int d = 0; d < 3; d++) accel[3 * (first + k) + d] = buf[3 * k + d];
 }
 
 int PairSqueezePowerlaw::pack_reverse_comm(int n, int first, double *buf)
 {
-  for (int k = 0; k < n; k++) buf[k] = partners[first + k];
-  return n;
+  if (comm_data == CommData::PARTNERS) {
+    for (int k = 0; k < n; k++) buf[k] = partners[first + k];
+    return n;
+  }
+  for (int k = 0; k < n; k++)
+    for (int d = 0; d < 3; d++) buf[3 * k + d] = lubrication[3 * (first + k) + d];
+  return 3 * n;
 }
 
 void PairSqueezePowerlaw::unpack_reverse_comm(int n, int *list_, double *buf)
 {
-  for (int k = 0; k < n; k++) partners[list_[k]] += buf[k];
+  if (comm_data == CommData::PARTNERS) {
+    for (int k = 0; k < n; k++) partners[list_[k]] += buf[k];
+    return;
+  }
+  for (int k = 0; k < n; k++)
+    for (int d = 0; d < 3; d++) lubrication[3 * list_[k] + d] += buf[3 * k + d];
 }
 
 /* ----------------------------------------------------------------------
@@ -560,6 +683,13 @@ void PairSqueezePowerlaw::init_style()
     error->all(FLERR, "pair squeeze/powerlaw needs per-atom or per-type masses (for its relaxation times)");
 
   squeeze_compat::request_half_list(this, neighbor, instance_me);
+
+  // stable mode: the internal fix goes last, so that its post_force() sees every other force
+  if (modify->find_fix("SQUEEZE_STABLE") >= 0) modify->delete_fix("SQUEEZE_STABLE");
+  if (stable) {
+    if (update->whichflag == 2) error->all(FLERR, "pair squeeze/powerlaw: stable yes is for dynamics, not minimization");
+    modify->add_fix("SQUEEZE_STABLE all SQUEEZE_STABLE");
+  }
 
   // a new run: report the stiffness at its set-up, warn again if needed
   diagnose_next = true;

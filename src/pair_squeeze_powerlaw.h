@@ -80,12 +80,18 @@ class PairSqueezePowerlaw : public Pair {
   squeeze::PowKind pow_kind;    // x^n evaluation, chosen in init for the n values in use
   template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR, int STABLE> void eval();
 
-  // stable mode (pair_style ... stable yes): partners per atom inside gapcut, so that each pair
-  // damps with its share m_i / z_i of every mass and no particle's impulses add up to overshoot
+  // stable mode (pair_style ... stable yes): after all other forces, each pair's damper is taken
+  // implicitly with the non-lubrication acceleration of its two atoms (fix SQUEEZE_STABLE calls
+  // apply_stable_correction()); partners per atom inside gapcut give each pair its share
+  // m_i / z_i of every mass, so that no particle's corrections add up to an overshoot
   bool stable;
-  std::vector<double> partners;    // per atom, owned and ghost
+  std::vector<double> partners;     // per atom, owned and ghost
+  std::vector<double> lubrication;  // per atom x 3: the plain squeeze force on it this step
+  std::vector<double> accel;        // per atom x 3: non-lubrication acceleration, then corrections
+  enum class CommData { PARTNERS, LUBRICATION, ACCEL } comm_data;
   void count_partners();
-  double pair_mass(int i, int j) const;    // m_eff of the stable mode
+  double pair_mass(int i, int j) const;    // the pair's share of the masses
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEWTON_PAIR> void stable_correction();
 
   // stiffness diagnostic: smallest pair relaxation time tau = m_eff / (dF/dV), at set-up and
   // every check_every steps (0: set-up only); pvector = {tau_min, dt / tau_min}
@@ -96,6 +102,7 @@ class PairSqueezePowerlaw : public Pair {
   void report_stiffness();
 
  public:
+  void apply_stable_correction();
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;

@@ -334,55 +334,34 @@ SQUEEZE_FUNCTION double damping_coefficient(double F, double speed, double n, do
 // Relaxation time of the pair's relative normal motion, tau = m_eff / (dF/dV)
 SQUEEZE_FUNCTION double relaxation_time(double m_eff, double damping) { return m_eff / damping; }
 
-// Stable mode: the average force over a step dt that changes the pair's approach speed V0 > 0
-// exactly as the damper would at a frozen gap, m_eff dV/dt = -A phi(V), so the speed decays but
-// never reverses, however large dt is. F is the plain force at V0. With z = dt F / (m_eff V0)
-// (dt over the secant relaxation time) and q = 1 - n:
-//   power law, V >= vreg:   V^q falls linearly in time, V1 = V0 (1 - q z)^(1/q)  (n = 1: V0 e^-z);
-//                            for n < 1 and vreg = 0 the pair stops within the step when q z >= 1;
-//   linear law, V < vreg:   V1 = V0 e^-z', continuing from vreg if the step crosses it.
-// The result is m_eff (V0 - V1) / dt, written with expm1/log1p so that it equals F to rounding
-// when dt << tau (z -> 0), and never exceeds m_eff V0 / dt.
-SQUEEZE_FUNCTION double stable_damping_force(double F, double V0, double n, double vreg, double m_eff,
-                                             double dt)
+// Stable mode: the pair's damper taken implicitly (backward Euler) over the step, with the rest
+// of the pair's approach acceleration a_ext (loads, contacts, gravity: everything but
+// lubrication) held over the step. With the secant damping gamma = F / V0 of the plain force F at
+// approach speed V0, the approach speed of the next drift is
+//     V1 = (V0 + dt a_ext) / (1 + z),   z = gamma dt / m,
+// and the force gamma V1 replaces F. It is unconditionally stable and dissipative for any z,
+// never reverses a free approach (V1 = V0 / (1 + z)), keeps the exact terminal speed under a
+// steady load (V1 = V0 = a_ext m / gamma), and differs from F by O(z) only in transients:
+// the plain force when dt << tau. m: the pair's share of the masses (see the pair style).
+SQUEEZE_FUNCTION double implicit_squeeze_force(double F, double V0, double a_ext, double m, double dt)
 {
-  if (!(V0 > 0.0) || !(F > 0.0)) return F;
-  const double z = dt * F / (m_eff * V0);
-  const double q = 1.0 - n;
-  double drop;    // (V0 - V1) / V0
-  if (V0 <= vreg || q == 0.0) {
-    drop = -std::expm1(-z);
-  } else {
-    // z_r: the part of z spent before the speed reaches vreg (infinite when it never does)
-    const double ratio_q = (vreg > 0.0) ? std::pow(vreg / V0, q) : (q > 0.0 ? 0.0 : INFINITY);
-    const double z_r = (1.0 - ratio_q) / q;
-    if (z < z_r) {
-      const double lg = std::log1p(-q * z);
-      drop = -std::expm1(lg / q);
-    } else if (vreg > 0.0) {
-      // reaches vreg, then decays exponentially with rate (V0/vreg)^q per unit of z
-      drop = 1.0 - (vreg / V0) * std::exp(-(z - z_r) / ratio_q);
-    } else {
-      drop = 1.0;    // n < 1, no regularisation: stops within the step
-    }
-  }
-  return m_eff * V0 * drop / dt;
+  if (V0 == 0.0 || F == 0.0) return F;
+  const double gamma = F / V0;
+  return gamma * (V0 + dt * a_ext) / (1.0 + gamma * dt / m);
 }
 
-// Gap guard of the stable mode, for an approaching pair (V0 > 0) with surface gap > 0. In
-// velocity Verlet the force computed now sets the approach speed of the next drift,
-// V1 = V0 - F dt / m_eff, and the gap after it is gap - dt V1. Returns max(F, the smallest force
-// that keeps that gap at or above `keep`), capped at m_eff V0 / dt (V1 = 0: the approach stops;
-// it is never reversed, so no kinetic energy is added).
-SQUEEZE_FUNCTION double gap_guard_force(double F, double V0, double gap, double keep, double m_eff,
-                                        double dt)
+// Gap guard of the stable mode: for an approaching pair with gap > keep, the smallest repulsion
+// at least F that keeps the gap after the next drift, gap - dt V1 with
+// V1 = V0 + dt (a_ext - F / m_red), at or above keep. It only slows the approach down (V1 >= 0
+// stays), so it adds no kinetic energy. m_red: the pair's reduced mass.
+SQUEEZE_FUNCTION double gap_guard_force(double F, double V0, double a_ext, double gap, double keep,
+                                        double m_red, double dt)
 {
-  const double allowed = gap - keep;
-  if (!(V0 > 0.0) || !(allowed >= 0.0)) return F;
-  if (dt * (V0 - F * dt / m_eff) <= allowed) return F;
-  const double stop = m_eff * V0 / dt;
-  const double need = stop - m_eff * allowed / (dt * dt);
-  return need > F ? (need < stop ? need : stop) : F;
+  if (!(gap > keep)) return F;
+  const double v_free = V0 + dt * a_ext;    // approach speed without the pair's force
+  const double v_max = (gap - keep) / dt;
+  const double need = m_red * (v_free - v_max) / dt;
+  return need > F ? need : F;
 }
 
 }    // namespace squeeze

@@ -16,8 +16,9 @@
      V   = -(dv . del) / r                      approach speed, > 0 when the gap closes
      |F| = squeeze_force(prefactor, f(n, c), |V|, vreg, n, B, s0),  c = B^2 / (R s0)
    The force on i is F_i = fpair * del with fpair = sign(V) |F| / r: repulsive on approach,
-   attractive on separation, zero at V = 0; F_j = -F_i exactly. The stable mode replaces |F| by
-   the exact step of the pair's damper (squeeze_core.h, "Stiffness and stable time integration").
+   attractive on separation, zero at V = 0; F_j = -F_i exactly. The stable mode corrects F after
+   all other forces are known (pair_stable_correction; squeeze_core.h, "Stiffness and stable time
+   integration").
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_PAIR_H
@@ -102,24 +103,21 @@ SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, d
   return pair_force<KIND, P>(p, r, radi, radj, dvdx, geo) * geo.rinv;
 }
 
-// fpair of the stable mode: the plain force replaced by the exact step of the pair's damper at
-// its gap (stable_damping_force), and, on approach, raised where needed so that the next drift
-// leaves at least half of min(gap, floor) (gap_guard_force). m_eff: the pair's share of the two
-// masses; dt: the time step. Overlapping pairs (gap <= 0) are left to the contact model.
+// Stable mode, once all other forces are known: the change of fpair that turns the plain force
+// into the implicit one (implicit_squeeze_force), raised by the gap guard while the gap is above
+// the floor so that no step jumps from above the floor to below half of it. a_ext: the pair's
+// approach acceleration from everything but lubrication; m_share: the pair's share of the
+// masses (m_i/z_i, m_j/z_j reduced); m_red: its reduced mass. Below the floor and on overlap the
+// contact model decides.
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
-SQUEEZE_FUNCTION double pair_fpair_stable(const PairParams &p, double r, double radi, double radj, double dvdx,
-                                          double m_eff, double dt)
+SQUEEZE_FUNCTION double pair_stable_correction(const PairParams &p, double r, double radi, double radj, double dvdx,
+                                               double a_ext, double m_share, double m_red, double dt)
 {
   PairGeometry geo;
   const double F = pair_force<KIND, P>(p, r, radi, radj, dvdx, geo);
-  if (F == 0.0) return 0.0;
-  const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
-  double Fs = stable_damping_force(F > 0.0 ? F : -F, speed, p.n, p.vreg, m_eff, dt);
-  if (geo.vn > 0.0 && geo.gap > 0.0) {
-    const double keep = 0.5 * (geo.gap < geo.floor ? geo.gap : geo.floor);
-    Fs = gap_guard_force(Fs, speed, geo.gap, keep, m_eff, dt);
-  }
-  return (geo.vn > 0.0 ? Fs : -Fs) * geo.rinv;
+  double Fs = implicit_squeeze_force(F, geo.vn, a_ext, m_share, dt);
+  if (geo.gap > geo.floor) Fs = gap_guard_force(Fs, geo.vn, a_ext, geo.gap, 0.5 * geo.floor, m_red, dt);
+  return (Fs - F) * geo.rinv;
 }
 
 }    // namespace squeeze

@@ -21,6 +21,9 @@ struct TwoSpheres {
   double smin = 0.0, vreg = 0.0;   // as in pair_coeff (smin: the evaluated gap's floor)
   double film_ratio = 1.0;         // B = film_ratio * R (immersed: 1)
   double F0 = 0.0;                 // load pushing the spheres together
+  // f(n, c) for the ODE: the reference evaluator, or a fast form accurate to rounding (OCTAVE,
+  // 2e-14) where the ODE needs millions of evaluations
+  const squeeze::FilmForm *form = nullptr;
 
   double m_eff() const { return m1 * m2 / (m1 + m2); }
   double R() const { return squeeze::effective_radius(R1, R2); }
@@ -31,7 +34,8 @@ struct TwoSpheres {
     const double R = this->R(), B = film_ratio * R;
     const double floor = std::fmax(smin, squeeze::SMIN_FLOOR * R);
     const double s0 = std::fmax(s, floor);
-    const double f = squeeze::film_integral_reference(n, squeeze::film_parameter(B, R, s0));
+    const double c = squeeze::film_parameter(B, R, s0);
+    const double f = form ? squeeze::film_integral(*form, c) : squeeze::film_integral_reference(n, c);
     const double F = squeeze::squeeze_force(squeeze::force_prefactor(K, n), f, std::fabs(V), vreg, n, B, s0);
     return V >= 0 ? F : -F;
   }
@@ -57,8 +61,9 @@ struct TwoSpheres {
   }
 
   // gap and speed at the times `at` (ascending), from (s, V) at t = 0
+  // (stops early, leaving NaN, once the gap is below stop_gap)
   std::vector<double> gaps(double s, double V, const std::vector<double> &at,
-                           std::vector<double> *speeds = nullptr) const
+                           std::vector<double> *speeds = nullptr, double stop_gap = -INFINITY) const
   {
     std::vector<double> out;
     double t = 0.0;
@@ -67,9 +72,19 @@ struct TwoSpheres {
       ds = -vv;
       dv = (F0 - squeeze(ss, vv)) / m;
     };
+    const double v_scale = std::fabs(V);
     for (double target : at) {
       while (t < target) {
-        const double tau_now = std::fabs(tau(s, std::fmax(std::fabs(V), 1e-12)));
+        if (F0 == 0.0 && std::fabs(V) <= 1e-13 * v_scale) {
+          // n < 1 stops a free approach in finite time: at rest, it stays at rest
+          V = 0.0;
+          t = target;
+          break;
+        }
+        // a step of 1/50 of the relaxation time m_eff / (n F / V), and of 1/1000 of the gap's
+        // closing time
+        const double Fs = std::fabs(squeeze(s, V));
+        const double tau_now = (Fs > 0 && n > 0) ? m * std::fabs(V) / (n * Fs) : INFINITY;
         double h = std::fmin(0.02 * tau_now, target - t);
         h = std::fmin(h, 1e-3 * std::fmax(s, 1e-12) / std::fmax(std::fabs(V), 1e-300));
         if (!(h > 0)) h = target - t;
@@ -84,6 +99,10 @@ struct TwoSpheres {
       }
       out.push_back(s);
       if (speeds) speeds->push_back(V);
+      if (s < stop_gap) {
+        out.resize(at.size(), NAN);
+        break;
+      }
     }
     return out;
   }

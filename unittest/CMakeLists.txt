@@ -51,3 +51,19 @@ set_tests_properties(SqueezeMpiRanks PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=$
 if(SQUEEZE_KOKKOS)
   add_subdirectory(kokkos)
 endif()
+
+# ---- numerical stability (issue 4): extremes, two-sphere trajectories, suspension energy -------
+add_executable(test_squeeze_stability test_squeeze_stability.cpp)
+target_include_directories(test_squeeze_stability PRIVATE ${SQUEEZE_LAMMPS_DIR}/src ${PROJECT_SOURCE_DIR}/src
+                                                          ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_squeeze_stability PRIVATE lammps GTest::gtest MPI::MPI_CXX)
+target_compile_definitions(test_squeeze_stability PRIVATE SQUEEZE_POTENTIALS_DIR="${PROJECT_SOURCE_DIR}/potentials")
+add_test(NAME SqueezeStability COMMAND test_squeeze_stability WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(SqueezeStability PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${PROJECT_SOURCE_DIR}/potentials")
+
+# the stability report's driver (bench/stability-report.sh runs it and plots)
+add_executable(squeeze-stability-report ${PROJECT_SOURCE_DIR}/bench/squeeze_stability_report.cpp)
+target_include_directories(squeeze-stability-report PRIVATE ${SQUEEZE_LAMMPS_DIR}/src ${PROJECT_SOURCE_DIR}/src
+                                                            ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(squeeze-stability-report PRIVATE lammps MPI::MPI_CXX)
+target_compile_definitions(squeeze-stability-report PRIVATE SQUEEZE_POTENTIALS_DIR="${PROJECT_SOURCE_DIR}/potentials")

@@ -1,0 +1,345 @@
+/* ----------------------------------------------------------------------
+   squeeze-powerlaw: numerical stability of pair style squeeze/powerlaw (issue 4).
+   SPDX-License-Identifier: GPL-2.0-or-later
+
+   - extreme inputs: n in [0, 3] (0, 1/3, 5/3 exactly), gaps from gapcut to below 1e-9 R and
+     overlap, speeds from 0 to large, LJ and SI-like magnitudes: finite, continuous, monotone
+   - two spheres under a constant load against the exact trajectory (RK4 on the same ODE with the
+     reference f), n = 0.5, 1, 1.5, dt/tau from 0.01 to 100, plain and stable mode
+   - free approach without load: kinetic energy decreases monotonically, gap history matches
+   - a dense random suspension with a large time step: no NaN, lubrication alone never raises
+     the kinetic energy (stable mode); the plain mode does, which is why the stable mode exists
+   - the stiffness diagnostic: tau_min through extract() and compute pair, warning once
+------------------------------------------------------------------------- */
+
+#include "atom.h"
+#include "exceptions.h"
+#include "force.h"
+#include "input.h"
+#include "lammps.h"
+#include "library.h"
+#include "modify.h"
+#include "pair.h"
+
+#include "squeeze_coeffs.h"
+#include "squeeze_pair.h"
+#include "two_sphere_run.h"
+
+#include "gtest/gtest.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <mpi.h>
+#include <random>
+#include <string>
+#include <vector>
+
+using squeeze_test::TwoSpheres;
+
+namespace {
+
+// the test's pair parameters, as init_one would make them
+squeeze::PairParams params_for(double n, double K, double gapcut, double smin, double vreg, squeeze::FilmFormStore &store)
+{
+  squeeze::PairParams p;
+  p.n = n;
+  p.prefactor = squeeze::force_prefactor(K, n);
+  p.gapcut = gapcut;
+  p.smin = smin;
+  p.vreg = vreg;
+  store = squeeze::make_exact_form(n);
+  p.form = store.form;
+  return p;
+}
+
+// the shipped OCTAVE form for the ODE's millions of evaluations (2e-14 from the reference)
+const squeeze::FilmForm *octave_form(double n)
+{
+  static std::vector<squeeze::FilmFormStore> stores;
+  static const auto file = squeeze::read_coeff_file(std::string(SQUEEZE_POTENTIALS_DIR) + "/squeeze-default.sqz");
+  for (const auto &s : stores)
+    if (s.form.n == n) return &s.form;
+  stores.reserve(16);
+  stores.push_back(squeeze::make_film_form(file.form, *file.find(n)));
+  return &stores.back().form;
+}
+
+// a system whose time scales are set: immersed equal spheres, m = 1
+TwoSpheres system_for(double n)
+{
+  TwoSpheres sys;
+  sys.form = octave_form(n);
+  sys.n = n;
+  sys.K = 1.0;
+  sys.F0 = 1.0;
+  sys.smin = 1e-6;
+  return sys;
+}
+}    // namespace
+
+TEST(Extremes, FiniteContinuousMonotone)
+{
+  // every n class, gaps from gapcut to far below the floor and overlap, speeds 0 .. 1e6
+  for (double n : {0.0, 0.1, 1.0 / 3.0, 0.5, 1.0, 5.0 / 3.0, 2.0, 3.0}) {
+    for (double scale : {1.0, 1e-6}) {    // LJ-like radii 1 and SI-like micron radii
+      squeeze::FilmFormStore store;
+      const double R1 = scale, R2 = 0.7 * scale, gapcut = 0.5 * scale, smin = 1e-6 * scale;
+      const auto p = params_for(n, scale > 0.5 ? 1.0 : 1e-3, gapcut, smin, 0.0, store);
+      double prev = INFINITY;
+      for (double gap = gapcut; gap > -0.1 * scale; gap -= (gap > 1e-3 * scale ? 0.01 * gap : 1e-4 * scale)) {
+        const double r = R1 + R2 + gap;
+        const double fp = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, R1, R2, -r * 1e-3);    // V = 1e-3
+        const double F = fp * r;
+        ASSERT_TRUE(std::isfinite(F)) << "n=" << n << " gap=" << gap;
+        ASSERT_GT(F, 0.0) << "n=" << n << " gap=" << gap;
+        // monotone in the gap: the force grows (or, below the floor, stays) as the gap closes
+        ASSERT_GE(F, prev == INFINITY ? 0.0 : prev * (1 - 1e-12)) << "n=" << n << " gap=" << gap;
+        prev = F;
+      }
+      // continuous at the floor: just above and just below smin give the same force
+      const double r_at = R1 + R2 + smin;
+      const double above = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r_at * (1 + 1e-13), R1, R2, -r_at);
+      const double below = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r_at * (1 - 1e-13), R1, R2, -r_at);
+      EXPECT_NEAR(above / below, 1.0, 1e-6) << "n=" << n;
+      // speeds from 0 to large: finite, odd in V, monotone in |V|
+      double last = 0.0;
+      for (double V : {0.0, 1e-300, 1e-12, 1e-3, 1.0, 1e3, 1e6}) {
+        const double r = R1 + R2 + 0.01 * scale;
+        const double f_app = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, R1, R2, -r * V) * r;
+        const double f_sep = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, R1, R2, r * V) * r;
+        ASSERT_TRUE(std::isfinite(f_app)) << "n=" << n << " V=" << V;
+        EXPECT_EQ(f_app, -f_sep) << "n=" << n << " V=" << V;
+        if (n > 0) EXPECT_GE(f_app, last) << "n=" << n << " V=" << V;
+        last = f_app;
+      }
+    }
+  }
+}
+
+TEST(Extremes, LowSpeedLawKeepsTheDampingFinite)
+{
+  // n < 1: without vreg, dF/dV = n F / V -> infinity as V -> 0; with vreg it is F(vreg)/vreg
+  squeeze::FilmFormStore store;
+  const auto p = params_for(0.5, 1.0, 0.5, 1e-6, 1e-3, store);
+  const double r = 2.01;
+  const double at_vreg = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, 1.0, 1.0, -r * 1e-3);
+  for (double V : {1e-4, 1e-8, 1e-12}) {
+    const double F = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, 1.0, 1.0, -r * V);
+    EXPECT_NEAR(F / V, at_vreg / 1e-3, 1e-12 * at_vreg / 1e-3) << "V=" << V;
+  }
+}
+
+// Two spheres under a load: the exact trajectory over dt/tau = 0.01 .. 100
+class LoadedApproach : public ::testing::TestWithParam<double> {};
+
+TEST_P(LoadedApproach, PlainAndStableAgainstTheExactSolution)
+{
+  const double n = GetParam();
+  TwoSpheres sys = system_for(n);
+  const double s_init = 0.1;
+  const double V_t = sys.terminal_speed(s_init);
+  const double tau = sys.m_eff() * V_t / (n * sys.F0);    // at the start: dF/dV = n F / V
+  // until the exact gap has closed to about a half, and at least 200 tau
+  std::vector<double> probe;
+  for (int k = 1; k <= 400; ++k) probe.push_back(k * 10 * tau);
+  const auto probe_gaps = sys.gaps(s_init, V_t, probe, nullptr, 0.5 * s_init);
+  double t_end = probe.back();
+  for (std::size_t k = 0; k < probe.size(); ++k)
+    if (probe_gaps[k] < 0.5 * s_init) {
+      t_end = std::fmax(probe[k], 200 * tau);
+      break;
+    }
+  for (double ratio : {0.01, 0.1, 1.0, 10.0, 100.0}) {
+    const double dt = ratio * tau;
+    const auto times = squeeze_test::sample_times(t_end, dt);
+    const auto exact = sys.gaps(s_init, V_t, times);
+    const auto plain = squeeze_test::run_two_spheres(sys, s_init, V_t, times, exact, dt, "");
+    const auto stable = squeeze_test::run_two_spheres(sys, s_init, V_t, times, exact, dt, "stable yes");
+    std::printf("n = %.2f dt/tau = %-6g plain: err %.3e%s  stable: err %.3e min gap %.3e\n", n, ratio,
+                plain.max_rel_error, plain.failed ? (" (" + plain.what + ")").c_str() : "", stable.max_rel_error,
+                stable.min_gap);
+    // the stable mode never fails and never lets the gap reach zero
+    EXPECT_FALSE(stable.failed) << stable.what;
+    EXPECT_GT(stable.min_gap, 0.0);
+    // and stays close to the exact trajectory far beyond the plain mode's limit (measured:
+    // 4e-3 .. 1.3e-2 at dt/tau = 10, 0.13 .. 0.21 at 100)
+    EXPECT_LE(stable.max_rel_error, ratio <= 10 ? 0.05 : 0.5) << "dt/tau=" << ratio;
+    if (ratio <= 0.1) {
+      // resolved steps: both modes follow the exact trajectory, and agree with each other
+      EXPECT_LE(plain.max_rel_error, 0.2 * ratio + 1e-3) << "dt/tau=" << ratio;
+      EXPECT_LE(stable.max_rel_error, 0.2 * ratio + 1e-3) << "dt/tau=" << ratio;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(FlowIndices, LoadedApproach, ::testing::Values(0.5, 1.0, 1.5));
+
+TEST(FreeApproach, KineticEnergyDecreasesAndTheGapMatches)
+{
+  for (double n : {0.5, 1.0, 1.5}) {
+    TwoSpheres sys = system_for(n);
+    sys.F0 = 0.0;
+    const double s_init = 0.1, V0 = 0.05;
+    const double F = sys.squeeze(s_init, V0);
+    const double tau = sys.m_eff() * V0 / (n * F);
+    for (double ratio : {0.05, 1.0, 30.0}) {
+      const double dt = ratio * tau;
+      for (const std::string mode : {"", "stable yes"}) {
+        // the plain mode where it is meant to work: dt < tau, and n >= 1 (n < 1: see below)
+        if (mode.empty() && (ratio >= 1.0 || n < 1.0)) continue;
+        const auto times = squeeze_test::sample_times(200 * dt, dt, 200);
+        const auto r = squeeze_test::run_two_spheres(sys, s_init, V0, times, sys.gaps(s_init, V0, times), dt, mode);
+        ASSERT_FALSE(r.failed) << r.what;
+        // speed from successive gaps: the approach slows down monotonically, never reversed, so
+        // the kinetic energy of the relative motion decreases monotonically
+        double last = INFINITY;
+        for (std::size_t k = 1; k < r.gaps.size(); ++k) {
+          const double speed = (r.gaps[k - 1] - r.gaps[k]) / dt;
+          EXPECT_LE(speed, last * (1 + 1e-12) + 1e-300) << "n=" << n << " dt/tau=" << ratio << " step " << k;
+          EXPECT_GE(speed, -1e-15) << "n=" << n << " dt/tau=" << ratio;
+          last = speed;
+        }
+        if (ratio < 0.1) EXPECT_LE(r.max_rel_error, 0.02) << "n=" << n << " mode '" << mode << "'";
+        EXPECT_GT(r.min_gap, 0.0);
+      }
+    }
+  }
+}
+
+TEST(FreeApproach, ShearThinningChattersWithoutRegularisation)
+{
+  // n < 1, vreg = 0: dF/dV = n F / V -> infinity as V -> 0, so the plain mode overshoots once the
+  // approach has nearly stopped and the pair chatters (the relative speed flips sign every step).
+  // The stable mode takes the damper implicitly and comes to rest without reversing.
+  TwoSpheres sys = system_for(0.5);
+  sys.F0 = 0.0;
+  const double s_init = 0.1, V0 = 0.05;
+  const double tau = sys.m_eff() * V0 / (0.5 * sys.squeeze(s_init, V0));
+  const double dt = 0.05 * tau;
+  const auto times = squeeze_test::sample_times(400 * dt, dt, 400);
+  const auto exact = sys.gaps(s_init, V0, times);
+  auto flips = [&](const squeeze_test::TrajectoryResult &r) {
+    int count = 0;
+    for (std::size_t k = 2; k < r.gaps.size(); ++k)
+      if ((r.gaps[k - 1] - r.gaps[k]) * (r.gaps[k - 2] - r.gaps[k - 1]) < 0) ++count;
+    return count;
+  };
+  const auto plain = squeeze_test::run_two_spheres(sys, s_init, V0, times, exact, dt, "");
+  const auto stable = squeeze_test::run_two_spheres(sys, s_init, V0, times, exact, dt, "stable yes");
+  ASSERT_FALSE(plain.failed || stable.failed);
+  EXPECT_GT(flips(plain), 10);
+  EXPECT_EQ(flips(stable), 0);
+  // where it came to rest: the exact solution stops in finite time, the stable mode close to it
+  EXPECT_LE(std::fabs(stable.gaps.back() / exact.back() - 1.0), 0.02);
+}
+
+namespace {
+// kinetic energy after each of `steps` steps of a dense random suspension with lubrication only
+std::vector<double> suspension_energy(const std::string &style_args, double dt, int steps, bool &failed)
+{
+  const char *args[] = {"suspension", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
+  auto *lmp = new LAMMPS_NS::LAMMPS(8, const_cast<char **>(args), MPI_COMM_WORLD);
+  auto cmd = [&](const std::string &line) { lmp->input->one(line.c_str()); };
+  std::vector<double> ke;
+  failed = false;
+  try {
+    cmd("units lj");
+    cmd("atom_style sphere");
+    cmd("comm_modify vel yes");
+    cmd("lattice sc 1.0");
+    cmd("region box block 0 6 0 6 0 6");
+    cmd("create_box 1 box");
+    cmd("create_atoms 1 box");
+    cmd("displace_atoms all random 0.05 0.05 0.05 4711 units box");
+    cmd("set type 1 diameter 0.9");
+    cmd("set type 1 density 1.9");
+    cmd("velocity all create 1.0 8123 loop geom");
+    cmd("pair_style squeeze/powerlaw " + style_args);
+    cmd("pair_coeff * * 1.0 0.5 0.3 smin 0.001");
+    cmd("fix step all nve");
+    cmd("timestep " + std::to_string(dt));
+    cmd("thermo 0");
+    cmd("run 0 post no");
+    ke.push_back(lammps_get_thermo(lmp, "ke"));
+    for (int k = 0; k < steps; ++k) {
+      cmd("run 1 pre no post no");
+      const double e = lammps_get_thermo(lmp, "ke");
+      ke.push_back(e);
+      if (!std::isfinite(e)) throw std::runtime_error("kinetic energy is not finite");
+    }
+  } catch (std::exception &) {
+    failed = true;
+  }
+  delete lmp;
+  return ke;
+}
+}    // namespace
+
+TEST(Suspension, LargeTimeStepStableModeNeverAddsEnergy)
+{
+  // dt = 0.05 is many times the smallest relaxation time here (see the diagnostic test)
+  bool failed = false;
+  const auto ke = suspension_energy("stable yes", 0.05, 100, failed);
+  ASSERT_FALSE(failed);
+  for (std::size_t k = 1; k < ke.size(); ++k) EXPECT_LE(ke[k], ke[k - 1] * (1 + 1e-12)) << "step " << k;
+  EXPECT_LT(ke.back(), 0.5 * ke.front());
+  // the plain force at the same time step overshoots: energy grows or the run fails
+  const auto plain = suspension_energy("", 0.05, 100, failed);
+  bool grew = failed;
+  for (std::size_t k = 1; k < plain.size(); ++k) grew = grew || plain[k] > plain[k - 1] * (1 + 1e-9);
+  EXPECT_TRUE(grew);
+}
+
+TEST(Diagnostic, TauMinExtractComputeAndWarning)
+{
+  const char *args[] = {"diag", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
+  auto *lmp = new LAMMPS_NS::LAMMPS(8, const_cast<char **>(args), MPI_COMM_WORLD);
+  auto cmd = [&](const std::string &line) { lmp->input->one(line.c_str()); };
+  cmd("units lj");
+  cmd("atom_style sphere");
+  cmd("atom_modify map array");
+  cmd("comm_modify vel yes");
+  cmd("region box block -5 5 -5 5 -5 5");
+  cmd("create_box 1 box");
+  cmd("create_atoms 1 single 0 0 0 units box");
+  cmd("create_atoms 1 single 2.1 0 0 units box");
+  cmd("set type 1 diameter 2.0");
+  cmd("set type 1 mass 1.0");
+  cmd("set atom 1 vx 0.5");
+  cmd("pair_style squeeze/powerlaw");
+  cmd("pair_coeff * * 1.0 1.0 0.5");
+  cmd("compute p all pair squeeze/powerlaw");
+  cmd("timestep 0.001");
+  cmd("run 0 post no");
+  int dim = -1;
+  const double *tau = static_cast<double *>(lmp->force->pair->extract("tau_min", dim));
+  ASSERT_NE(tau, nullptr);
+  EXPECT_EQ(dim, 0);
+  // n = 1, immersed, gap 0.1, R = 1: dF/dV = 2 pi 3 R^4 / s0^3 f(1, 10) = 6 pi 1e3 / 484
+  const double damping = 6 * M_PI * 1e3 * squeeze::film_integral_n1(10.0);
+  EXPECT_NEAR(*tau, 0.5 / damping, 1e-10 * *tau);
+  // the same number through compute pair, where a deck can act on it (fix halt, variables)
+  const double tau0 = *tau;
+  cmd("fix out all ave/time 1 1 1 c_p[1] c_p[2] file squeeze-test-tau.txt");
+  cmd("run 1 post no");
+  std::ifstream in("squeeze-test-tau.txt");
+  std::string line;
+  double step = -1, tau_c = 0, ratio_c = 0;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') std::sscanf(line.c_str(), "%lf %lf %lf", &step, &tau_c, &ratio_c);
+  EXPECT_EQ(step, 1);
+  EXPECT_NEAR(tau_c, tau0, 1e-3 * tau0);    // one step later: the gap moved a little
+  EXPECT_NEAR(ratio_c, 0.001 / tau_c, 1e-5 * ratio_c);    // the file holds 6 digits
+  std::remove("squeeze-test-tau.txt");
+  delete lmp;
+}
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  const int rc = RUN_ALL_TESTS();
+  MPI_Finalize();
+  return rc;
+}
