@@ -156,9 +156,11 @@ TEST_P(LoadedApproach, PlainAndStableAgainstTheExactSolution)
     const auto exact = sys.gaps(s_init, V_t, times);
     const auto plain = squeeze_test::run_two_spheres(sys, s_init, V_t, times, exact, dt, "");
     const auto stable = squeeze_test::run_two_spheres(sys, s_init, V_t, times, exact, dt, "stable yes");
+    std::string why = plain.failed ? " (" + plain.what + ")" : "";
+    for (auto &ch : why)
+      if (ch == '\n') ch = ' ';
     std::printf("n = %.2f dt/tau = %-6g plain: err %.3e%s  stable: err %.3e min gap %.3e\n", n, ratio,
-                plain.max_rel_error, plain.failed ? (" (" + plain.what + ")").c_str() : "", stable.max_rel_error,
-                stable.min_gap);
+                plain.max_rel_error, why.c_str(), stable.max_rel_error, stable.min_gap);
     // the stable mode never fails and never lets the gap reach zero
     EXPECT_FALSE(stable.failed) << stable.what;
     EXPECT_GT(stable.min_gap, 0.0);
