@@ -137,19 +137,8 @@ TEST_P(LoadedApproach, PlainAndStableAgainstTheExactSolution)
 {
   const double n = GetParam();
   TwoSpheres sys = system_for(n);
-  const double s_init = 0.1;
-  const double V_t = sys.terminal_speed(s_init);
-  const double tau = sys.m_eff() * V_t / (n * sys.F0);    // at the start: dF/dV = n F / V
-  // until the exact gap has closed to about a half, and at least 200 tau
-  std::vector<double> probe;
-  for (int k = 1; k <= 400; ++k) probe.push_back(k * 10 * tau);
-  const auto probe_gaps = sys.gaps(s_init, V_t, probe, nullptr, 0.5 * s_init);
-  double t_end = probe.back();
-  for (std::size_t k = 0; k < probe.size(); ++k)
-    if (probe_gaps[k] < 0.5 * s_init) {
-      t_end = std::fmax(probe[k], 200 * tau);
-      break;
-    }
+  const auto scene = squeeze_test::loaded_scene(sys, 0.1);
+  const double s_init = scene.s_init, V_t = scene.V_t, tau = scene.tau, t_end = scene.t_end;
   for (double ratio : {0.01, 0.1, 1.0, 10.0, 100.0}) {
     const double dt = ratio * tau;
     const auto times = squeeze_test::sample_times(t_end, dt);

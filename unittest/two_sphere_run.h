@@ -28,6 +28,29 @@ struct TrajectoryResult {
   std::string what;
 };
 
+// The loaded scene of the stability checks: from gap s_init at the terminal speed V_t, tau the
+// relaxation time there (dF/dV = n F / V), t_end when the exact gap has closed to half (at least
+// 200 tau).
+struct LoadedScene {
+  double s_init, V_t, tau, t_end;
+};
+
+inline LoadedScene loaded_scene(const TwoSpheres &sys, double s_init)
+{
+  LoadedScene scene{s_init, sys.terminal_speed(s_init), 0.0, 0.0};
+  scene.tau = sys.m_eff() * scene.V_t / (sys.n * sys.F0);
+  std::vector<double> probe;
+  for (int k = 1; k <= 400; ++k) probe.push_back(k * 10 * scene.tau);
+  const auto probe_gaps = sys.gaps(s_init, scene.V_t, probe, nullptr, 0.5 * s_init);
+  scene.t_end = probe.back();
+  for (std::size_t k = 0; k < probe.size(); ++k)
+    if (probe_gaps[k] < 0.5 * s_init) {
+      scene.t_end = std::fmax(probe[k], 200 * scene.tau);
+      break;
+    }
+  return scene;
+}
+
 // About `samples` times in (0, t_end], each a whole number of steps dt
 inline std::vector<double> sample_times(double t_end, double dt, int samples = 40)
 {
