@@ -160,6 +160,7 @@ template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR, int 
 void PairSqueezePowerlaw::eval()
 {
   double *const lub = STABLE ? lubrication.data() : nullptr;
+  const double dt = update->dt;
   const double *const *const x = atom->x;
   const double *const *const v = atom->v;
   double *const *const f = atom->f;
@@ -195,7 +196,8 @@ void PairSqueezePowerlaw::eval()
       if (rsq > reach * reach) continue;
 
       const double dvdx = (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
-      const double fpair = squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx);
+      const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, mass_of(i), mass_of(j), dt) : 0.0;
+      const double fpair = squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx, stop);
       const double fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
       fxtmp += fx;
       fytmp += fy;
@@ -339,6 +341,11 @@ template <FormKind KIND, squeeze::PowKind POW, int NEWTON_PAIR> void PairSqueeze
   }
 }
 
+double PairSqueezePowerlaw::mass_of(int i) const
+{
+  return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+}
+
 // m_eff of the stable mode, m_i m_j / (m_i z_j + m_j z_i): the reduced mass of the shares
 // m_i / z_i and m_j / z_j, so that z_i pairs on atom i never take more than its mass can give
 double PairSqueezePowerlaw::pair_mass(int i, int j) const
@@ -419,11 +426,11 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
       const double reach = radius[i] + radius[j] + p.gapcut;
       if (rsq > reach * reach) continue;
       squeeze::PairGeometry geo;
-      const double F = std::fabs(squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo));
+      const double mi = mass_of(i), mj = mass_of(j);
+      const double F = std::fabs(squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo,
+                                                           squeeze::stop_rate_for(p, mi, mj, update->dt)));
       const double speed = std::fabs(geo.vn);
       if (speed == 0.0) continue;
-      const double mi = atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]];
-      const double mj = atom->rmass_flag ? atom->rmass[j] : atom->mass[type[j]];
       const double damping = squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
       tau = std::fmin(tau, squeeze::relaxation_time(mi * mj / (mi + mj), damping));
     }
@@ -614,7 +621,7 @@ void PairSqueezePowerlaw::coeff(int narg, char **arg)
   if (!(gapcut_one > 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: gapcut must be > 0, got {}", gapcut_one);
 
   int mode = static_cast<int>(FilmMode::IMMERSED);
-  double fvalue = 0.0, smin_one = -1.0, vreg_one = -1.0;    // -1: default
+  double fvalue = 0.0, smin_one = -1.0, vreg_one = VREG_DEFAULT;    // smin -1: default
   int iarg = 5;
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -642,8 +649,13 @@ void PairSqueezePowerlaw::coeff(int narg, char **arg)
       iarg += 2;
     } else if (key == "vreg") {
       if (iarg + 1 >= narg) error->all(FLERR, "pair_coeff squeeze/powerlaw: vreg needs a value");
-      vreg_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(vreg_one >= 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: vreg must be >= 0, got {}", vreg_one);
+      if (strcmp(arg[iarg + 1], "auto") == 0) {
+        vreg_one = VREG_AUTO;
+      } else {
+        vreg_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+        if (!(vreg_one >= 0.0))
+          error->all(FLERR, "pair_coeff squeeze/powerlaw: vreg must be >= 0 or auto, got {}", vreg_one);
+      }
       iarg += 2;
     } else {
       error->all(FLERR, "pair_coeff squeeze/powerlaw: unknown keyword {}, expected film, smin or vreg", key);
@@ -727,8 +739,9 @@ double PairSqueezePowerlaw::init_one(int i, int j)
   p.prefactor = squeeze::force_prefactor(K[i][j], p.n);
   p.gapcut = gapcut[i][j];
   p.smin = smin_in[i][j] >= 0.0 ? smin_in[i][j] : SMIN_DEFAULT_FRACTION * gapcut[i][j];
-  if (vreg_in[i][j] >= 0.0) p.vreg = vreg_in[i][j];
-  else p.vreg = (p.n < 1.0) ? VREG_DEFAULT_FRACTION * gapcut[i][j] / update->dt : 0.0;
+  // vreg: as given, or auto (the default for n < 1: see squeeze::pair_force), or 0 (n >= 1)
+  p.vreg = vreg_in[i][j] >= 0.0 ? vreg_in[i][j] : 0.0;
+  p.vreg_auto = (vreg_in[i][j] == VREG_AUTO || (vreg_in[i][j] == VREG_DEFAULT && p.n < 1.0)) ? 1 : 0;
   switch (static_cast<FilmMode>(film_mode[i][j])) {
     case FilmMode::IMMERSED: p.film_abs = 0.0; p.film_rel = 1.0; break;
     case FilmMode::RADIUS: p.film_abs = film_value[i][j]; p.film_rel = 0.0; break;
@@ -767,12 +780,13 @@ double PairSqueezePowerlaw::single(int i, int j, int itype, int jtype, double rs
   double dvdx = 0.0;
   for (int d = 0; d < 3; d++) dvdx += (v[i][d] - v[j][d]) * (x[i][d] - x[j][d]);
   const double r = std::sqrt(rsq);
+  const double stop = squeeze::stop_rate_for(p, mass_of(i), mass_of(j), update->dt);
   switch (kind) {
-    case FormKind::OCTAVE: fforce = squeeze::pair_fpair<FormKind::OCTAVE>(p, r, radi, radj, dvdx); break;
-    case FormKind::A5: fforce = squeeze::pair_fpair<FormKind::A5>(p, r, radi, radj, dvdx); break;
-    case FormKind::A4: fforce = squeeze::pair_fpair<FormKind::A4>(p, r, radi, radj, dvdx); break;
-    case FormKind::B3: fforce = squeeze::pair_fpair<FormKind::B3>(p, r, radi, radj, dvdx); break;
-    case FormKind::EXACT: fforce = squeeze::pair_fpair<FormKind::EXACT>(p, r, radi, radj, dvdx); break;
+    case FormKind::OCTAVE: fforce = squeeze::pair_fpair<FormKind::OCTAVE>(p, r, radi, radj, dvdx, stop); break;
+    case FormKind::A5: fforce = squeeze::pair_fpair<FormKind::A5>(p, r, radi, radj, dvdx, stop); break;
+    case FormKind::A4: fforce = squeeze::pair_fpair<FormKind::A4>(p, r, radi, radj, dvdx, stop); break;
+    case FormKind::B3: fforce = squeeze::pair_fpair<FormKind::B3>(p, r, radi, radj, dvdx, stop); break;
+    case FormKind::EXACT: fforce = squeeze::pair_fpair<FormKind::EXACT>(p, r, radi, radj, dvdx, stop); break;
   }
   return 0.0;
 }
@@ -887,6 +901,7 @@ std::string PairSqueezePowerlaw::pair_coeff_line(int i, int j) const
   }
   if (smin_in[i][j] >= 0.0) line += fmt::format(" smin {:.17g}", smin_in[i][j]);
   if (vreg_in[i][j] >= 0.0) line += fmt::format(" vreg {:.17g}", vreg_in[i][j]);
+  if (vreg_in[i][j] == VREG_AUTO) line += " vreg auto";
   return line;
 }
 

@@ -47,9 +47,11 @@ class PairSqueezePowerlaw : public Pair {
   const squeeze::PairParams &pair_params(int i, int j) const { return params[i * (atom_ntypes + 1) + j]; }
   squeeze::FormKind form_kind() const { return kind; }
 
-  // vreg for n < 1 when pair_coeff gives none: VREG_DEFAULT_FRACTION * gapcut / dt, the speed that
-  // moves a gap by that fraction of gapcut in one time step (issue 4 revisits the default).
-  static constexpr double VREG_DEFAULT_FRACTION = 1e-3;
+  // vreg as stored per type pair: >= 0 a speed; VREG_AUTO: the linear law below the speed at
+  // which the pair would stop within one step (squeeze::pair_force); VREG_DEFAULT: auto for
+  // n < 1, 0 for n >= 1
+  static constexpr double VREG_DEFAULT = -1.0;
+  static constexpr double VREG_AUTO = -2.0;
   // smin when pair_coeff gives none: this fraction of gapcut
   static constexpr double SMIN_DEFAULT_FRACTION = 1e-6;
 
@@ -91,6 +93,7 @@ class PairSqueezePowerlaw : public Pair {
   enum class CommData { PARTNERS, LUBRICATION, ACCEL } comm_data;
   void count_partners();
   double pair_mass(int i, int j) const;    // the pair's share of the masses
+  double mass_of(int i) const;    // per-atom or per-type mass
   template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEWTON_PAIR> void stable_correction();
 
   // stiffness diagnostic: smallest pair relaxation time tau = m_eff / (dF/dV), at set-up and

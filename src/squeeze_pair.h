@@ -42,6 +42,8 @@ struct PairParams {
   double gapcut = 0.0;       // no force for surface gaps above this
   double smin = 0.0;         // gaps below are evaluated at smin (the SMIN_FLOOR R floor applies too)
   double vreg = 0.0;         // approach speeds below follow the linear law matched at vreg
+  int vreg_auto = 0;         // 1: linear law below the speed at which the pair would stop within
+                             // one step (the n < 1 default; see pair_force)
   double film_abs = 0.0;     // film radius B = film_abs + film_rel * R
   double film_rel = 1.0;
   FilmForm form;             // f(n, c) evaluator for this n
@@ -73,9 +75,14 @@ struct PairGeometry {
 
 // Signed force magnitude (> 0 repulsive: on approach) for a pair already known to be inside
 // gapcut; r: centre distance, dvdx = (v_i - v_j) . (x_i - x_j). P must match p.n (or GENERAL).
+// stop_rate = m_eff / dt, used where p.vreg_auto is set: there the force is at most
+// stop_rate |V|, the force that stops the pair's relative motion within one step. That is the
+// linear law below the speed V* = (A dt / m_eff)^(1/(1-n)) at which A V^n = m_eff V / dt (A: the
+// force per unit V^n at this gap), found without a power: for n < 1, dF/dV = n F / V would
+// otherwise grow without bound as V -> 0 and the plain mode would chatter. V* -> 0 as dt -> 0.
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, double radj, double dvdx,
-                                   PairGeometry &geo)
+                                   PairGeometry &geo, double stop_rate = 0.0)
 {
   geo.rinv = 1.0 / r;
   geo.vn = -dvdx * geo.rinv;
@@ -91,16 +98,24 @@ SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, d
   const double inv_s0 = 1.0 / s0;
   const double f = pair_film_integral<KIND>(p.form, (B * inv_s0) * (B / R));
   const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
-  const double F = squeeze_force<P>(p.prefactor, f, speed, p.vreg, p.n, B, s0);
+  double F = squeeze_force<P>(p.prefactor, f, speed, p.vreg, p.n, B, s0);
+  if (p.vreg_auto && stop_rate > 0.0 && F > stop_rate * speed) F = stop_rate * speed;
   return geo.vn > 0.0 ? F : -F;
 }
 
 // fpair such that the force on i is fpair * (x_i - x_j): the plain force
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
-SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, double radj, double dvdx)
+SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, double radj, double dvdx,
+                                   double stop_rate = 0.0)
 {
   PairGeometry geo;
-  return pair_force<KIND, P>(p, r, radi, radj, dvdx, geo) * geo.rinv;
+  return pair_force<KIND, P>(p, r, radi, radj, dvdx, geo, stop_rate) * geo.rinv;
+}
+
+// m_eff / dt for pair_force(), computed only where the pair's parameters ask for it
+SQUEEZE_FUNCTION double stop_rate_for(const PairParams &p, double mi, double mj, double dt)
+{
+  return p.vreg_auto ? mi * mj / ((mi + mj) * dt) : 0.0;
 }
 
 // Stable mode, once all other forces are known: the change of fpair that turns the plain force
@@ -114,7 +129,7 @@ SQUEEZE_FUNCTION double pair_stable_correction(const PairParams &p, double r, do
                                                double a_ext, double m_share, double m_red, double dt)
 {
   PairGeometry geo;
-  const double F = pair_force<KIND, P>(p, r, radi, radj, dvdx, geo);
+  const double F = pair_force<KIND, P>(p, r, radi, radj, dvdx, geo, p.vreg_auto ? m_red / dt : 0.0);
   double Fs = implicit_squeeze_force(F, geo.vn, a_ext, m_share, dt);
   if (geo.gap > geo.floor) Fs = gap_guard_force(Fs, geo.vn, a_ext, geo.gap, 0.5 * geo.floor, m_red, dt);
   return (Fs - F) * geo.rinv;

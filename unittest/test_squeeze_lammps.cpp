@@ -348,7 +348,7 @@ TEST(Errors, PairCoeff)
       {"pair_coeff * * 1 0.5 0.3 film radius -2", "film radius must be > 0, got -2"},
       {"pair_coeff * * 1 0.5 0.3 film ratio -1", "film ratio must be > 0, got -1"},
       {"pair_coeff * * 1 0.5 0.3 film flat", "film flat: expected immersed, radius B or ratio x"},
-      {"pair_coeff * * 1 0.5 0.3 vreg -1", "vreg must be >= 0, got -1"},
+      {"pair_coeff * * 1 0.5 0.3 vreg -1", "vreg must be >= 0 or auto, got -1"},
       {"pair_coeff * * 1 0.5 0.3 viscosity 2", "unknown keyword viscosity"},
       {"pair_coeff * * 1 0.5", "expected I J K n gapcut"},
   };

@@ -117,6 +117,20 @@ TEST(Extremes, FiniteContinuousMonotone)
   }
 }
 
+TEST(Extremes, AutomaticLowSpeedLawStopsWithinAStepAtMost)
+{
+  // vreg auto: |F| <= m_eff |V| / dt, equal to the power law where that is smaller
+  squeeze::FilmFormStore store;
+  auto p = params_for(0.5, 1.0, 0.5, 1e-6, 0.0, store);
+  p.vreg_auto = 1;
+  const double r = 2.01, stop = 0.5 / 1e-3;    // m_eff = 0.5, dt = 1e-3
+  for (double V : {1e-12, 1e-6, 1e-3, 1.0, 1e3}) {
+    const double plain = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, 1.0, 1.0, -r * V, 0.0) * r;
+    const double capped = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, 1.0, 1.0, -r * V, stop) * r;
+    EXPECT_EQ(capped, std::fmin(plain, stop * V)) << "V=" << V;
+  }
+}
+
 TEST(Extremes, LowSpeedLawKeepsTheDampingFinite)
 {
   // n < 1: without vreg, dF/dV = n F / V -> infinity as V -> 0; with vreg it is F(vreg)/vreg
@@ -218,16 +232,25 @@ TEST(FreeApproach, ShearThinningChattersWithoutRegularisation)
   };
   const auto plain = squeeze_test::run_two_spheres(sys, s_init, V0, times, exact, dt, "");
   const auto stable = squeeze_test::run_two_spheres(sys, s_init, V0, times, exact, dt, "stable yes");
-  ASSERT_FALSE(plain.failed || stable.failed);
+  // the default for n < 1, vreg auto: the linear law below the speed at which the pair would
+  // stop within one step; the plain mode then comes to rest too
+  const auto regular = squeeze_test::run_two_spheres(sys, s_init, V0, times, exact, dt, "", "");
+  ASSERT_FALSE(plain.failed || stable.failed || regular.failed);
   EXPECT_GT(flips(plain), 10);
   EXPECT_EQ(flips(stable), 0);
+  EXPECT_EQ(flips(regular), 0);
+  // and changes the resolved part of the trajectory by little
+  EXPECT_LE(std::fabs(regular.gaps.back() / exact.back() - 1.0), 0.02);
+  for (std::size_t k = 0; k < times.size() / 4; ++k)
+    EXPECT_LE(std::fabs(regular.gaps[k] / exact[k] - 1.0), 1e-3) << "sample " << k;
   // where it came to rest: the exact solution stops in finite time, the stable mode close to it
   EXPECT_LE(std::fabs(stable.gaps.back() / exact.back() - 1.0), 0.02);
 }
 
 namespace {
 // kinetic energy after each of `steps` steps of a dense random suspension with lubrication only
-std::vector<double> suspension_energy(const std::string &style_args, double dt, int steps, bool &failed)
+std::vector<double> suspension_energy(const std::string &style_args, double dt, int steps, bool &failed,
+                                      const std::string &coeff_args = "")
 {
   const char *args[] = {"suspension", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
   auto *lmp = new LAMMPS_NS::LAMMPS(8, const_cast<char **>(args), MPI_COMM_WORLD);
@@ -247,7 +270,7 @@ std::vector<double> suspension_energy(const std::string &style_args, double dt, 
     cmd("set type 1 density 1.9");
     cmd("velocity all create 1.0 8123 loop geom");
     cmd("pair_style squeeze/powerlaw " + style_args);
-    cmd("pair_coeff * * 1.0 0.5 0.3 smin 0.001");
+    cmd("pair_coeff * * 1.0 0.5 0.3 smin 0.001 " + coeff_args);
     cmd("fix step all nve");
     cmd("timestep " + std::to_string(dt));
     cmd("thermo 0");
@@ -275,8 +298,10 @@ TEST(Suspension, LargeTimeStepStableModeNeverAddsEnergy)
   ASSERT_FALSE(failed);
   for (std::size_t k = 1; k < ke.size(); ++k) EXPECT_LE(ke[k], ke[k - 1] * (1 + 1e-12)) << "step " << k;
   EXPECT_LT(ke.back(), 0.5 * ke.front());
-  // the plain force at the same time step overshoots: energy grows or the run fails
-  const auto plain = suspension_energy("", 0.05, 100, failed);
+  // the plain force at the same time step without regularisation overshoots: energy grows or
+  // the run fails (with the n < 1 default, vreg auto, each pair is capped at the force that stops
+  // it within a step)
+  const auto plain = suspension_energy("", 0.05, 100, failed, "vreg 0");
   bool grew = failed;
   for (std::size_t k = 1; k < plain.size(); ++k) grew = grew || plain[k] > plain[k - 1] * (1 + 1e-9);
   EXPECT_TRUE(grew);

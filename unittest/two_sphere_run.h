@@ -64,10 +64,12 @@ inline std::vector<double> sample_times(double t_end, double dt, int samples = 4
 // Spheres 1 (at x = 0) and 2 approach along x with relative speed V_init from gap s_init, each
 // pushed toward the other by sys.F0 (fix addforce), integrated by fix nve with time step dt,
 // sampled at `times` (from sample_times), compared with `exact` (sys.gaps at those times).
-// style_args: what follows "pair_style squeeze/powerlaw".
+// style_args: what follows "pair_style squeeze/powerlaw"; vreg_args: the pair_coeff vreg keyword
+// (the exact trajectory is that of the plain power law, vreg 0).
 inline TrajectoryResult run_two_spheres(const TwoSpheres &sys, double s_init, double V_init,
                                         const std::vector<double> &times, const std::vector<double> &exact,
-                                        double dt, const std::string &style_args)
+                                        double dt, const std::string &style_args,
+                                        const std::string &vreg_args = "vreg 0")
 {
   TrajectoryResult out;
   out.times = times;
@@ -98,9 +100,9 @@ inline TrajectoryResult run_two_spheres(const TwoSpheres &sys, double s_init, do
     std::snprintf(buf, sizeof buf, "set atom 2 diameter %.17g mass %.17g vx %.17g", 2 * sys.R2, sys.m2, v2);
     cmd(buf);
     cmd("pair_style squeeze/powerlaw " + style_args);
-    std::snprintf(buf, sizeof buf, "pair_coeff * * %.17g %.17g %.17g film ratio %.17g smin %.17g vreg %.17g", sys.K,
-                  sys.n, gapcut, sys.film_ratio, sys.smin, sys.vreg);
-    cmd(buf);
+    std::snprintf(buf, sizeof buf, "pair_coeff * * %.17g %.17g %.17g film ratio %.17g smin %.17g", sys.K, sys.n,
+                  gapcut, sys.film_ratio, sys.smin);
+    cmd(std::string(buf) + " " + vreg_args);
     cmd("neighbor 0.5 bin");
     cmd("neigh_modify every 1 delay 0 check yes");
     cmd("group one id 1");

@@ -42,7 +42,7 @@ PairSqueezePowerlawKokkos<DeviceType>::PairSqueezePowerlawKokkos(LAMMPS *lmp) :
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
   execution_space = ExecutionSpaceFromDevice<DeviceType>::space;
-  datamask_read = X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | ENERGY_MASK | VIRIAL_MASK;
+  datamask_read = X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | RMASS_MASK | ENERGY_MASK | VIRIAL_MASK;
   datamask_modify = F_MASK | ENERGY_MASK | VIRIAL_MASK;
 }
 
@@ -97,6 +97,9 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
     error->all(FLERR,
                "pair_style squeeze/powerlaw/kk: stable yes is not available with Kokkos yet; use the CPU "
                "style (pair_style squeeze/powerlaw, no -sf kk) for the stable mode");
+
+  if (!atom->rmass_flag)
+    error->all(FLERR, "pair_style squeeze/powerlaw/kk needs per-atom masses (atom_style sphere)");
 
   PairSqueezePowerlaw::init_style();
 
@@ -210,6 +213,7 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(
   v = atomKK->k_v.view<DeviceType>();
   f = atomKK->k_f.view<DeviceType>();
   radius = atomKK->k_radius.view<DeviceType>();
+  rmass = atomKK->k_rmass.view<DeviceType>();
   type = atomKK->k_type.view<DeviceType>();
   nlocal = atom->nlocal;
   nall = atom->nlocal + atom->nghost;
@@ -300,6 +304,8 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.x = x;
   kernel.v = v;
   kernel.radius = radius;
+  kernel.rmass = rmass;
+  kernel.dt = update->dt;
   kernel.type = type;
   kernel.d_vatom = d_vatom;
   kernel.d_neighbors = k_list->d_neighbors;

@@ -121,6 +121,8 @@ struct PairSqueezePowerlawKernel {
   typename AT::t_x_array_randomread x;
   typename AT::t_v_array_randomread v;
   typename AT::t_float_1d_randomread radius;
+  typename AT::t_float_1d_randomread rmass;    // for vreg auto (atom_style sphere has rmass)
+  double dt = 0.0;
   typename AT::t_int_1d_randomread type;
   force_scatter dup_f;
   typename AT::t_virial_array d_vatom;
@@ -176,7 +178,8 @@ struct PairSqueezePowerlawKernel {
       if (rsq > reach * reach) continue;
 
       const double dvdx = (vxtmp - v(j, 0)) * delx + (vytmp - v(j, 1)) * dely + (vztmp - v(j, 2)) * delz;
-      const double fpair = squeeze::pair_fpair<KIND, POW>(p, sqrt(rsq), radi, radj, dvdx);
+      const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, rmass[i], rmass[j], dt) : 0.0;
+      const double fpair = squeeze::pair_fpair<KIND, POW>(p, sqrt(rsq), radi, radj, dvdx, stop);
       const F_FLOAT fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
       fxtmp += fx;
       fytmp += fy;
@@ -259,6 +262,7 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   typename AT::t_v_array_randomread v;
   typename AT::t_f_array f;
   typename AT::t_float_1d_randomread radius;
+  typename AT::t_float_1d_randomread rmass;
   typename AT::t_int_1d_randomread type;
 
   DAT::tdual_efloat_1d k_eatom;
