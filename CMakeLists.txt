@@ -60,6 +60,14 @@ gtest_discover_tests(test_squeeze_core DISCOVERY_TIMEOUT 60)
 add_test(NAME SqueezeFit.PaperRowAndCli COMMAND ${CMAKE_COMMAND} -DFIT=$<TARGET_FILE:squeeze-fit>
          -DPOT=${SQUEEZE_POTENTIALS_DIR} -DWORK=${CMAKE_BINARY_DIR}/fitcli -P ${PROJECT_SOURCE_DIR}/tests/fit_cli.cmake)
 
+# ---- GPU readiness: the kernel code compiles as CUDA device code (compile only, no GPU) ---------
+find_program(SQUEEZE_NVCC nvcc PATHS /usr/local/cuda/bin)
+if(SQUEEZE_NVCC)
+  add_test(NAME CudaCompileCore
+           COMMAND ${SQUEEZE_NVCC} -std=c++14 -Werror all-warnings -I${PROJECT_SOURCE_DIR}/src -c
+                   ${PROJECT_SOURCE_DIR}/tests/cuda_compile_check.cu -o ${CMAKE_BINARY_DIR}/cuda_compile_check.o)
+endif()
+
 # ---- LAMMPS with our styles compiled in ------------------------------------------------------
 if(SQUEEZE_LAMMPS_DIR)
   include(cmake/SqueezeLammps.cmake)

@@ -1,0 +1,22 @@
+/* Compile-only check that the physics core and the pair kernel (squeeze_pair.h) build as CUDA
+   device code with no host calls: the functions the Kokkos style runs in its kernels, here in a
+   plain CUDA kernel (KOKKOS_INLINE_FUNCTION as Kokkos defines it for CUDA). Run by ctest when
+   nvcc is found; there is no GPU needed, nothing is launched.
+   SPDX-License-Identifier: GPL-2.0-or-later */
+#define KOKKOS_INLINE_FUNCTION __host__ __device__ inline
+#include "squeeze_pair.h"
+
+__global__ void pair_forces(const squeeze::PairParams *p, const double *r, double *out, int n)
+{
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  using squeeze::FormKind;
+  using squeeze::PowKind;
+  out[i] = squeeze::pair_fpair<FormKind::OCTAVE, PowKind::GENERAL>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
+  out[i] += squeeze::pair_fpair<FormKind::OCTAVE, PowKind::HALF>(*p, r[i], 1.0, 0.8, -0.1 * r[i], 2.0);
+  out[i] += squeeze::pair_fpair<FormKind::A5, PowKind::ONE>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
+  out[i] += squeeze::pair_fpair<FormKind::A4, PowKind::THREE_HALVES>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
+  out[i] += squeeze::pair_fpair<FormKind::B3, PowKind::GENERAL>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
+  out[i] += squeeze::pair_stable_correction<FormKind::OCTAVE>(*p, r[i], 1.0, 0.8, -0.1 * r[i], 0.3, 0.2, 0.4, 1e-3);
+  out[i] += squeeze::octave_far_field(p->form, 1e15 * r[i]);
+}
