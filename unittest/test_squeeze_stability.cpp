@@ -351,6 +351,30 @@ TEST(Diagnostic, TauMinExtractComputeAndWarning)
   delete lmp;
 }
 
+TEST(Diagnostic, KokkosStyleReportsTheSameTauMin)
+{
+  // the kk style computes tau_min on the device with the same core functions
+  auto tau_of = [](bool kokkos) {
+    std::vector<const char *> args = {"diag", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
+    if (kokkos)
+      for (const char *a : {"-k", "on", "t", "1", "-sf", "kk"}) args.push_back(a);
+    auto *lmp = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()), MPI_COMM_WORLD);
+    for (const char *line : {"units lj", "atom_style sphere", "comm_modify vel yes", "lattice sc 0.8",
+                             "region box block 0 4 0 4 0 4", "create_box 1 box", "create_atoms 1 box",
+                             "set type 1 diameter 1.0", "velocity all create 0.1 1234 loop geom",
+                             "pair_style squeeze/powerlaw", "pair_coeff * * 1.0 0.7 0.25 smin 0.02 vreg 0",
+                             "run 0 post no"})
+      lmp->input->one(line);
+    int dim = 0;
+    const double tau = *static_cast<double *>(lmp->force->pair->extract("tau_min", dim));
+    delete lmp;
+    return tau;
+  };
+  const double cpu = tau_of(false), kk = tau_of(true);
+  EXPECT_TRUE(std::isfinite(cpu));
+  EXPECT_NEAR(kk, cpu, 1e-14 * cpu);
+}
+
 int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);

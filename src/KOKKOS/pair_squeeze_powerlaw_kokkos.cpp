@@ -245,6 +245,69 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(
     k_vatom.template sync<LMPHostType>();
   }
   if (vflag_fdotr) pair_virial_fdotr_compute(this);
+
+  if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) {
+    switch (form_kind()) {
+      case FormKind::OCTAVE: tau_min = smallest_relaxation_time_kk<FormKind::OCTAVE>(); break;
+      case FormKind::A5: tau_min = smallest_relaxation_time_kk<FormKind::A5>(); break;
+      case FormKind::A4: tau_min = smallest_relaxation_time_kk<FormKind::A4>(); break;
+      case FormKind::B3: tau_min = smallest_relaxation_time_kk<FormKind::B3>(); break;
+      case FormKind::EXACT: break;
+    }
+    report_stiffness();
+    diagnose_next = false;
+  }
+}
+
+// tau = m_eff / (dF/dV) per pair inside gapcut, minimum over the list and the ranks: the CPU
+// class's smallest_relaxation_time() with the same core functions, run where the data lives
+template <class DeviceType>
+template <FormKind KIND>
+double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
+{
+  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
+  const auto d_neighbors = k_list->d_neighbors;
+  const auto d_ilist = k_list->d_ilist;
+  const auto d_numneigh = k_list->d_numneigh;
+  const auto xx = x;
+  const auto vv = v;
+  const auto rad = radius;
+  const auto mass = rmass;
+  const auto tt = type;
+  const auto par = k_params.template view<DeviceType>();
+  const double dt = update->dt;
+  double tau = INFINITY;
+  Kokkos::parallel_reduce(
+      Kokkos::RangePolicy<DeviceType>(0, list->inum),
+      KOKKOS_LAMBDA(const int ii, double &lmin) {
+        const int i = d_ilist[ii];
+        for (int jj = 0; jj < d_numneigh[i]; jj++) {
+          const int j = d_neighbors(i, jj) & NEIGHMASK;
+          double rsq = 0.0, dvdx = 0.0;
+          for (int d = 0; d < 3; d++) {
+            const double del = xx(i, d) - xx(j, d);
+            rsq += del * del;
+            dvdx += (vv(i, d) - vv(j, d)) * del;
+          }
+          const squeeze::PairParams &p = par(tt[i], tt[j]);
+          const double reach = rad[i] + rad[j] + p.gapcut;
+          if (rsq > reach * reach) continue;
+          squeeze::PairGeometry geo;
+          const double stop = squeeze::stop_rate_for(p, mass[i], mass[j], dt);
+          double F = squeeze::pair_force<KIND>(p, sqrt(rsq), rad[i], rad[j], dvdx, geo, stop);
+          const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
+          if (speed == 0.0) continue;
+          if (F < 0.0) F = -F;
+          const double damping = squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+          const double t = squeeze::relaxation_time(mass[i] * mass[j] / (mass[i] + mass[j]), damping);
+          if (t < lmin) lmin = t;
+        }
+      },
+      Kokkos::Min<double>(tau));
+  if (!(tau < 1e300)) tau = INFINITY;    // no pair inside gapcut: the reducer's identity
+  double all = tau;
+  MPI_Allreduce(&tau, &all, 1, MPI_DOUBLE, MPI_MIN, world);
+  return all;
 }
 
 template <class DeviceType>

@@ -296,6 +296,8 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
 
   const double *device_table(const double *host_cells);
   void check_radii_on_device();
+  // the stiffness diagnostic of the CPU class, as a device reduction over the same pair_force()
+  template <squeeze::FormKind KIND> double smallest_relaxation_time_kk();
   template <squeeze::FormKind KIND, squeeze::PowKind POW> void dispatch(EV_FLOAT &ev);
   template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR, int SCATTER>
   void launch(EV_FLOAT &ev);
