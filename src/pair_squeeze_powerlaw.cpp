@@ -267,7 +267,7 @@ void PairSqueezePowerlaw::apply_stable_correction()
   double **f = atom->f;
   // non-lubrication acceleration of the owned atoms, sent to the ghosts
   for (int i = 0; i < nlocal; i++) {
-    const double m = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+    const double m = mass_of(i);
     for (int d = 0; d < 3; d++) accel[3 * i + d] = (f[i][d] - lubrication[3 * i + d]) / m;
   }
   comm_data = CommData::ACCEL;
@@ -328,8 +328,7 @@ template <FormKind KIND, squeeze::PowKind POW, int NEWTON_PAIR> void PairSqueeze
       const double reach = radius[i] + radius[j] + p.gapcut;
       if (rsq > reach * reach) continue;
       const double r = std::sqrt(rsq);
-      const double mi = atom->rmass_flag ? atom->rmass[i] : atom->mass[type[i]];
-      const double mj = atom->rmass_flag ? atom->rmass[j] : atom->mass[type[j]];
+      const double mi = mass_of(i), mj = mass_of(j);
       // approach acceleration from everything but lubrication: -(a_i - a_j) . del / r
       const double dfpair = squeeze::pair_stable_correction<KIND, POW>(
           p, r, radius[i], radius[j], dvdx, -a_rel / r, pair_mass(i, j), mi * mj / (mi + mj), dt);
@@ -350,8 +349,7 @@ double PairSqueezePowerlaw::mass_of(int i) const
 // m_i / z_i and m_j / z_j, so that z_i pairs on atom i never take more than its mass can give
 double PairSqueezePowerlaw::pair_mass(int i, int j) const
 {
-  const double mi = atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
-  const double mj = atom->rmass_flag ? atom->rmass[j] : atom->mass[atom->type[j]];
+  const double mi = mass_of(i), mj = mass_of(j);
   return mi * mj / (mi * partners[j] + mj * partners[i]);
 }
 

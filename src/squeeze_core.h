@@ -147,7 +147,7 @@ static constexpr int NEAR_PIECES = 16;                      // quarter octaves o
 static constexpr int NEAR_COEFFS = 16;                      // Chebyshev degree 15 per piece
 static constexpr int FAR_COEFFS = 11;                       // Chebyshev degree 10 in u
 static constexpr double FAR_C_MIN = 15.0;                   // far field for c >= 15 (v >= 16)
-static constexpr double FAR_U_MAX = 1.0 / 15.0;
+static constexpr double FAR_U_MAX = 1.0 / FAR_C_MIN;
 static constexpr int ROW_LENGTH = NEAR_PIECES * NEAR_COEFFS + 2 * FAR_COEFFS;    // file row
 }    // namespace octave
 

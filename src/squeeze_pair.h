@@ -87,7 +87,7 @@ SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, d
   geo.rinv = 1.0 / r;
   geo.vn = -dvdx * geo.rinv;
   const double rsum = radi + radj;
-  const double R = 2.0 * radi * radj / rsum;    // effective_radius()
+  const double R = effective_radius(radi, radj);    // shares radi + radj with rsum
   geo.gap = r - rsum;
   geo.floor = p.smin > SMIN_FLOOR * R ? p.smin : SMIN_FLOOR * R;
   if (geo.vn == 0.0) return 0.0;

@@ -40,14 +40,6 @@ struct TwoSpheres {
     return V >= 0 ? F : -F;
   }
 
-  // relaxation time m_eff / (dF/dV) at (s, V), by a centred difference
-  double tau(double s, double V) const
-  {
-    const double h = 1e-6 * std::fmax(std::fabs(V), 1e-300);
-    const double d = (squeeze(s, V + h) - squeeze(s, std::fmax(V - h, 0.0))) / (V + h - std::fmax(V - h, 0.0));
-    return m_eff() / d;
-  }
-
   // terminal approach speed at gap s, where the squeeze force balances the load (bisection)
   double terminal_speed(double s) const
   {
