@@ -4,8 +4,10 @@
 # Two layers, each buildable on its own:
 #  - always: the header-only physics core, the fitter (squeeze-fit), the benchmark (squeeze-bench)
 #    and their GoogleTest tests; needs GSL and GoogleTest only.
-#  - with -DSQUEEZE_LAMMPS_DIR=<LAMMPS source tree>: LAMMPS itself (MPI, OpenMP, KOKKOS, GRANULAR)
-#    with our pair styles compiled in, LAMMPS's force-style test harness, and the LAMMPS tests.
+#  - with -DSQUEEZE_LAMMPS_DIR=<LAMMPS source tree>: LAMMPS itself (MPI, OpenMP, KOKKOS, GRANULAR,
+#    COLLOID) with our styles compiled in, that release's force-style test harness, and the LAMMPS
+#    tests; adding -DSQUEEZE_LAMMPS_BUILD_DIR=<built LAMMPS> -DSQUEEZE_PLUGIN_DIR=<plugin dir>:
+#    the same tests against that LAMMPS with our styles loaded as a plugin.
 cmake_minimum_required(VERSION 3.16)
 project(squeeze-powerlaw VERSION 1.0.0 LANGUAGES C CXX)
 
@@ -18,7 +20,6 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 set(SQUEEZE_LAMMPS_DIR "" CACHE PATH "LAMMPS source tree (top directory); empty: build without LAMMPS")
 option(SQUEEZE_KOKKOS "Compile the Kokkos variant squeeze/powerlaw/kk (needs KOKKOS in LAMMPS)" ON)
-option(SQUEEZE_PLUGIN "Also build the CPU style as a LAMMPS plugin (squeezeplugin.so)" OFF)
 set(SQUEEZE_POTENTIALS_DIR ${PROJECT_SOURCE_DIR}/potentials)
 
 enable_testing()
@@ -68,7 +69,11 @@ if(SQUEEZE_NVCC)
                    ${PROJECT_SOURCE_DIR}/tests/cuda_compile_check.cu -o ${CMAKE_BINARY_DIR}/cuda_compile_check.o)
 endif()
 
-# ---- LAMMPS with our styles compiled in ------------------------------------------------------
-if(SQUEEZE_LAMMPS_DIR)
+# ---- LAMMPS: our styles compiled in, or a built LAMMPS with our plugin -------------------------
+set(SQUEEZE_LAMMPS_BUILD_DIR "" CACHE PATH "a built LAMMPS (PKG_PLUGIN, shared) to test through the plugin")
+set(SQUEEZE_PLUGIN_DIR "" CACHE PATH "where squeezeplugin.so for SQUEEZE_LAMMPS_BUILD_DIR is")
+if(SQUEEZE_LAMMPS_DIR AND SQUEEZE_LAMMPS_BUILD_DIR)
+  include(cmake/SqueezeExternalLammps.cmake)
+elseif(SQUEEZE_LAMMPS_DIR)
   include(cmake/SqueezeLammps.cmake)
 endif()

@@ -1,38 +1,104 @@
 #!/usr/bin/env bash
-# squeeze-powerlaw set-up: installs Debian packages, fetches LAMMPS 29 Sep 2021 (update 2) and
-# Kokkos 3.4.01 as Debian bookworm source packages (or uses LAMMPS_SOURCE_DIR), builds LAMMPS with
-# our styles, the fitter, the benchmark and all tests into build/, then runs the main example.
-# A second run reuses what is built.
+# squeeze-powerlaw set-up: installs the Debian packages it needs, fetches one LAMMPS release as
+# Debian source packages (or uses LAMMPS_SOURCE_DIR), builds LAMMPS with our styles, the fitter,
+# the benchmark and all tests, then runs the main example. A second run reuses what is built.
+#
+#   ./build.sh                        LAMMPS 29 Sep 2021 (update 2) + Kokkos 3.4.01, styles compiled
+#                                     in, into build/
+#   LAMMPS_RELEASE=2025 ./build.sh    LAMMPS 4 Feb 2025 + Kokkos 4.5.01, built as a user would
+#                                     (shared library, PLUGIN, KOKKOS), our styles loaded as the
+#                                     plugin build-2025/plugin/squeezeplugin.so, into build-2025/
+#   LAMMPS_RELEASE=2026 ./build.sh    LAMMPS 4 Jul 2026, CPU only, styles compiled in, into build-2026/
+#   LAMMPS_SOURCE_DIR=/path ./build.sh   your LAMMPS tree (any of the three), styles compiled in
+#                                     (the tree is not modified); KOKKOS where it has lib/kokkos
+#                                     and is older than 2026 (SQUEEZE_KOKKOS=ON|OFF overrides)
 set -euo pipefail
 cd "$(dirname "$0")"
 top=$(pwd)
 jobs=${JOBS:-$(nproc)}
+release=${LAMMPS_RELEASE:-2021}
+vendor=${SQUEEZE_VENDOR_DIR:-$top/../shared/vendor}
+
+case "$release" in
+  2021) build=${BUILD_DIR:-build} ;;
+  2025 | 2026) build=${BUILD_DIR:-build-$release} ;;
+  *) echo "build.sh: LAMMPS_RELEASE=$release: expected 2021, 2025 or 2026" >&2; exit 2 ;;
+esac
+mkdir -p "$build"
+build=$(cd "$build" && pwd)
 
 bash scripts/install-deps.sh
 
+# unpack_lammps TARBALL DEST: cmake/, src/, lib/, unittest/, potentials/ and examples/plugins of a
+# LAMMPS tarball (with or without a top-level folder, as Debian's differ)
+unpack_lammps() {
+  local tarball=$1 dest=$2 strip=0 first
+  first=$(tar -tf "$tarball" 2>/dev/null | head -n 1 || true)
+  case "$first" in */*) [ "${first%%/*}" != cmake ] && [ "${first%%/*}" != src ] && strip=1 ;; esac
+  local parts=(cmake src lib unittest potentials examples/plugins)
+  [ $strip -eq 1 ] && parts=("${parts[@]/#/*/}")
+  mkdir -p "$dest"
+  tar -xf "$tarball" -C "$dest" --strip-components=$strip --wildcards "${parts[@]}"
+}
+
+mode=intree
+kokkos_src=""
 if [ -n "${LAMMPS_SOURCE_DIR:-}" ]; then
   lammps_dir=$(cd "$LAMMPS_SOURCE_DIR" && pwd)
-  [ -d "$lammps_dir/lib/kokkos/core" ] || { echo "build.sh: $lammps_dir/lib/kokkos is missing (needed for KOKKOS)"; exit 1; }
+  year=$(sed -n 's/^#define LAMMPS_VERSION "[0-9]* [A-Za-z]* \([0-9]*\)".*/\1/p' "$lammps_dir/src/version.h")
+  if [ -z "${SQUEEZE_KOKKOS:-}" ]; then
+    SQUEEZE_KOKKOS=OFF
+    [ -d "$lammps_dir/lib/kokkos/core" ] && [ "${year:-0}" -lt 2026 ] && SQUEEZE_KOKKOS=ON
+  fi
 else
-  bash scripts/fetch-sources.sh build/_sources
-  lammps_dir=$top/build/lammps-src
+  bash scripts/fetch-sources.sh "$release" "$build/_sources"
+  lammps_dir=$build/lammps-src
   if [ ! -f "$lammps_dir/.prepared" ]; then
-    echo "build.sh: unpacking LAMMPS and Kokkos sources into $lammps_dir"
-    rm -rf "$lammps_dir" && mkdir -p "$lammps_dir"
-    tar -xJf build/_sources/lammps.dl/lammps_*.orig.tar.xz -C "$lammps_dir" --strip-components=1 \
-        --wildcards '*/cmake/*' '*/src/*' '*/lib/*' '*/unittest/*' '*/potentials/*'
-    mkdir -p "$lammps_dir/lib/kokkos"
-    tar -xzf build/_sources/trilinos.dl/trilinos_*.orig.tar.gz -C "$lammps_dir/lib/kokkos" \
-        --strip-components=3 --wildcards '*/packages/kokkos/*'
+    echo "build.sh: unpacking LAMMPS ($release) into $lammps_dir"
+    rm -rf "$lammps_dir"
+    unpack_lammps "$(ls "$build"/_sources/lammps.dl/lammps_*.orig.tar.*)" "$lammps_dir"
+    case "$release" in
+      2021)  # Kokkos 3.4.01, as Debian's trilinos ships it
+        mkdir -p "$lammps_dir/lib/kokkos"
+        tar -xzf "$build"/_sources/trilinos.dl/trilinos_*.orig.tar.gz -C "$lammps_dir/lib/kokkos" \
+            --strip-components=3 --wildcards '*/packages/kokkos/*' ;;
+      2025)  # Debian strips lib/kokkos; 4.5.01 is the version this release bundles and requires
+        [ -f "$vendor/kokkos-4.5.01.tar.gz" ] || { echo "build.sh: $vendor/kokkos-4.5.01.tar.gz is missing" >&2; exit 1; }
+        mkdir -p "$lammps_dir/lib/kokkos"
+        tar -xzf "$vendor/kokkos-4.5.01.tar.gz" -C "$lammps_dir/lib/kokkos" --strip-components=1 ;;
+    esac
     touch "$lammps_dir/.prepared"
   fi
+  case "$release" in
+    2021) SQUEEZE_KOKKOS=${SQUEEZE_KOKKOS:-ON} ;;
+    2025) SQUEEZE_KOKKOS=${SQUEEZE_KOKKOS:-ON}; mode=plugin ;;
+    2026) SQUEEZE_KOKKOS=OFF ;;  # its KOKKOS needs Kokkos >= 5.1 and C++20: none here
+  esac
 fi
 
-cmake -S . -B build -DSQUEEZE_LAMMPS_DIR="$lammps_dir" ${CMAKE_EXTRA_ARGS:-}
-cmake --build build -j"$jobs"
+if [ "$mode" = plugin ]; then
+  # LAMMPS as a user builds it (shared library, PLUGIN), with no styles of ours in it
+  kk_args=(-D PKG_KOKKOS="$SQUEEZE_KOKKOS")
+  [ "$SQUEEZE_KOKKOS" = ON ] && kk_args+=(-D Kokkos_ENABLE_OPENMP=on -D Kokkos_ENABLE_SERIAL=on)
+  cmake -S "$lammps_dir/cmake" -B "$build/lammps" -D CMAKE_BUILD_TYPE=Release -D BUILD_SHARED_LIBS=on \
+        -D BUILD_MPI=on -D BUILD_OMP=on -D PKG_PLUGIN=on -D PKG_GRANULAR=on -D PKG_COLLOID=on \
+        -D BUILD_TOOLS=off -D ENABLE_TESTING=off "${kk_args[@]}" >"$build/lammps-configure.log" \
+    || { tail -n 40 "$build/lammps-configure.log"; exit 1; }
+  cmake --build "$build/lammps" -j"$jobs"
+  bash scripts/build-plugin.sh "$lammps_dir" "$build/lammps" "$build/plugin"
+  cmake -S . -B "$build" -DSQUEEZE_LAMMPS_DIR="$lammps_dir" -DSQUEEZE_LAMMPS_BUILD_DIR="$build/lammps" \
+        -DSQUEEZE_PLUGIN_DIR="$build/plugin" ${CMAKE_EXTRA_ARGS:-}
+  lmp=$build/lammps/lmp
+  export LAMMPS_PLUGIN_PATH=$build/plugin
+else
+  kk_args=(-DSQUEEZE_KOKKOS="$SQUEEZE_KOKKOS")
+  cmake -S . -B "$build" -DSQUEEZE_LAMMPS_DIR="$lammps_dir" "${kk_args[@]}" ${CMAKE_EXTRA_ARGS:-}
+  lmp=$build/lmp
+fi
+cmake --build "$build" -j"$jobs"
 
-echo "build.sh: built build/lmp, build/squeeze-fit, build/squeeze-bench"
-if [ -x build/lmp ] && [ -f examples/two-spheres/in.two-spheres ]; then
+echo "build.sh: LAMMPS $release ($mode), KOKKOS $SQUEEZE_KOKKOS: $lmp, $build/squeeze-fit, $build/squeeze-bench"
+if [ -x "$lmp" ] && [ -f examples/two-spheres/in.two-spheres ]; then
   echo "build.sh: running the main example (examples/two-spheres)"
-  bash examples/two-spheres/run.sh "$top/build/lmp"
+  bash examples/two-spheres/run.sh "$lmp"
 fi

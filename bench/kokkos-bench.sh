@@ -26,10 +26,8 @@ variants=(
   "kk t1 half newton on|-k on t 1 -sf kk||on"
   "kk t1 half newton off|-k on t 1 -sf kk -pk kokkos newton off||off"
   "kk t1 full|-k on t 1 -sf kk -pk kokkos neigh full newton off||off"
-  "kk t2 half newton on, scatter private|-k on t 2 -sf kk||on"
-  "kk t2 half newton on, scatter duplicated|-k on t 2 -sf kk| scatter duplicated|on"
-  "kk t2 half newton on, scatter atomic|-k on t 2 -sf kk| scatter atomic|on"
-  "kk t2 half newton off, scatter private|-k on t 2 -sf kk -pk kokkos newton off||off"
+  "kk t2 half/thread newton on (duplicated)|-k on t 2 -sf kk||on"
+  "kk t2 half/thread newton off (duplicated)|-k on t 2 -sf kk -pk kokkos newton off||off"
   "kk t2 full|-k on t 2 -sf kk -pk kokkos neigh full newton off||off"
   "cpu, 2 MPI ranks|||on"
 )

@@ -11,8 +11,11 @@
 #include "pair_squeeze_powerlaw.h"
 
 #include "atom.h"
+#include "citeme.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
+#include "fix_deform.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -37,12 +40,25 @@ using squeeze::FormKind;
 static constexpr const char *DEFAULT_FILE = "squeeze-default.sqz";       // OCTAVE, n = 0:3:0.05
 static constexpr const char *PAPER_A5_FILE = "squeeze-paper-A5.sqz";     // A5, n = 0:1.5:0.1
 
+static const char cite_squeeze_powerlaw[] =
+    "pair squeeze/powerlaw command: the force (Xu, Huang, Li 2002) and its fits (Huang, Xu 2002)\n\n"
+    "@Article{Xu2002,\n"
+    " author = {Yong Xu and Wenbin Huang and Hongyan Li},\n"
+    " title = {Normal viscous force of squeeze flow of power-law fluid between spheres},\n"
+    " journal = {Transactions of the Chinese Society of Agricultural Engineering},\n"
+    " year = 2002, volume = 18, number = 2, pages = {1--4}\n}\n\n"
+    "@Article{Huang2002,\n"
+    " author = {Wenbin Huang and Yong Xu},\n"
+    " title = {A high efficiency algorithm of squeeze force in squeeze flow with power-law fluid "
+    "between spheres},\n"
+    " year = 2002\n}\n\n";
+
 /* ---------------------------------------------------------------------- */
 
 PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
-    maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
+    maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
     check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0)
 {
   nextra = 2;    // compute pair: tau_min, dt / tau_min
@@ -56,6 +72,7 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
   restartinfo = 1;
   writedata = 1;
   reinitflag = 1;    // fix adapt of K and n
+  if (lmp->citeme) lmp->citeme->add(cite_squeeze_powerlaw);
 }
 
 PairSqueezePowerlaw::~PairSqueezePowerlaw()
@@ -694,6 +711,17 @@ void PairSqueezePowerlaw::init_style()
 
   squeeze_compat::request_half_list(this, neighbor, instance_me);
 
+  // the squeeze force acts on the velocity difference of two spheres; across a periodic boundary
+  // of a sheared box that difference is right only when fix deform remaps velocities (as for
+  // pair lubricate)
+  for (auto *fix : squeeze_compat::fixes_by_style(modify, "^deform")) {
+    if (static_cast<FixDeform *>(fix)->remapflag != Domain::V_REMAP)
+      error->all(FLERR,
+                 "pair squeeze/powerlaw: fix {} (deform) must use 'remap v', so that velocities of "
+                 "atoms across the periodic boundary of the sheared box are relative to the flow",
+                 fix->id);
+  }
+
   // stable mode: the internal fix goes last, so that its post_force() sees every other force
   if (modify->find_fix("SQUEEZE_STABLE") >= 0) modify->delete_fix("SQUEEZE_STABLE");
   if (stable) {
@@ -719,18 +747,69 @@ void PairSqueezePowerlaw::init_style()
   }
   for (int i = 0; i < atom->nlocal; i++) local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
   MPI_Allreduce(&local[1], &maxrad[1], nt, MPI_DOUBLE, MPI_MAX, world);
+  std::vector<double> local_min(nt + 1, INFINITY);
+  for (int i = 0; i < atom->nlocal; i++) local_min[atom->type[i]] = MIN(local_min[atom->type[i]], atom->radius[i]);
+  minrad.assign(nt + 1, INFINITY);
+  MPI_Allreduce(&local_min[1], &minrad[1], nt, MPI_DOUBLE, MPI_MIN, world);
 
   atom_ntypes = nt;
   params.assign(static_cast<std::size_t>(nt + 1) * (nt + 1), squeeze::PairParams());
 }
 
+// An unlike type pair without pair_coeff: one fluid fills the gap, so it takes the like pairs'
+// fluid (K, n, film, vreg) where both types have the same one, and mixes only the lengths gapcut
+// and smin by pair_modify mix; two different fluids cannot be mixed.
+void PairSqueezePowerlaw::mix_coefficients(int i, int j)
+{
+  if (!setflag[i][i] || !setflag[j][j])
+    error->all(FLERR,
+               "pair_coeff squeeze/powerlaw: no coefficients for type pair {} {}, and none for {} {} "
+               "and {} {} to mix them from",
+               i, j, i, i, j, j);
+  if (K[i][i] != K[j][j] || nflow[i][i] != nflow[j][j] || film_mode[i][i] != film_mode[j][j] ||
+      film_value[i][i] != film_value[j][j] || vreg_in[i][i] != vreg_in[j][j])
+    error->all(FLERR,
+               "pair_coeff squeeze/powerlaw: type pair {} {} has no coefficients and types {} and {} have "
+               "different fluids (K {} and {}, n {} and {}, or film or vreg differ), which cannot be "
+               "mixed: give pair_coeff {} {} K n gapcut ...",
+               i, j, i, j, K[i][i], K[j][j], nflow[i][i], nflow[j][j], i, j);
+  K[i][j] = K[i][i];
+  nflow[i][j] = nflow[i][i];
+  film_mode[i][j] = film_mode[i][i];
+  film_value[i][j] = film_value[i][i];
+  vreg_in[i][j] = vreg_in[i][i];
+  gapcut[i][j] = mix_distance(gapcut[i][i], gapcut[j][j]);
+  auto resolved_smin = [&](int t) {
+    return smin_in[t][t] >= 0.0 ? smin_in[t][t] : SMIN_DEFAULT_FRACTION * gapcut[t][t];
+  };
+  smin_in[i][j] = (smin_in[i][i] < 0.0 && smin_in[j][j] < 0.0)
+      ? -1.0    // both default: the default fraction of the mixed gapcut
+      : mix_distance(resolved_smin(i), resolved_smin(j));
+}
+
+// The lubrication integral assumes the film lies on the sphere caps facing each other: a film
+// radius beyond the smaller sphere's radius is outside the theory (warned at each init).
+void PairSqueezePowerlaw::warn_if_film_exceeds_spheres(int i, int j)
+{
+  if (comm->me != 0 || minrad.size() <= static_cast<std::size_t>(MAX(i, j))) return;
+  const double smaller = MIN(minrad[i], minrad[j]);
+  if (!(smaller < INFINITY)) return;    // no atoms of these types yet
+  const auto mode = static_cast<FilmMode>(film_mode[i][j]);
+  if (mode == FilmMode::RADIUS && film_value[i][j] > smaller)
+    error->warning(FLERR,
+                   "pair_coeff squeeze/powerlaw {} {}: film radius {} exceeds the smallest sphere radius "
+                   "{} of these types; the squeeze law assumes the film within the facing caps",
+                   i, j, film_value[i][j], smaller);
+  else if (mode == FilmMode::RATIO && film_value[i][j] > 1.0)
+    error->warning(FLERR,
+                   "pair_coeff squeeze/powerlaw {} {}: film ratio {} > 1 puts the film radius beyond the "
+                   "effective radius R of the pair, and so beyond the smaller sphere",
+                   i, j, film_value[i][j]);
+}
+
 double PairSqueezePowerlaw::init_one(int i, int j)
 {
-  if (setflag[i][j] == 0)
-    error->all(FLERR,
-               "pair_coeff squeeze/powerlaw: no coefficients for type pair {} {}; set every pair "
-               "(e.g. pair_coeff * * K n gapcut): K and n of unlike pairs are not mixed",
-               i, j);
+  if (setflag[i][j] == 0) mix_coefficients(i, j);
 
   squeeze::PairParams p;
   p.n = nflow[i][j];
@@ -745,6 +824,7 @@ double PairSqueezePowerlaw::init_one(int i, int j)
     case FilmMode::RADIUS: p.film_abs = film_value[i][j]; p.film_rel = 0.0; break;
     case FilmMode::RATIO: p.film_abs = 0.0; p.film_rel = film_value[i][j]; break;
   }
+  warn_if_film_exceeds_spheres(i, j);
   p.form = film_form_for(p.n);
   params[i * (atom_ntypes + 1) + j] = p;
   params[j * (atom_ntypes + 1) + i] = p;
@@ -759,6 +839,10 @@ double PairSqueezePowerlaw::init_one(int i, int j)
   K[j][i] = K[i][j];
   nflow[j][i] = nflow[i][j];
   gapcut[j][i] = gapcut[i][j];
+  smin_in[j][i] = smin_in[i][j];
+  vreg_in[j][i] = vreg_in[i][j];
+  film_mode[j][i] = film_mode[i][j];
+  film_value[j][i] = film_value[i][j];
   return maxrad[i] + maxrad[j] + gapcut[i][j];
 }
 

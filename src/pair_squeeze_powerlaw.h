@@ -68,7 +68,7 @@ class PairSqueezePowerlaw : public Pair {
   double **K, **nflow, **gapcut, **smin_in, **vreg_in, **film_value;
   int **film_mode;
   double *maxrad;     // per type: largest radius now or announced by fix pour/deposit
-  double cut_max_gap;
+  std::vector<double> minrad;    // per type: smallest radius at init (film radius warning)
 
   // per type pair, derived in init_one: what the kernel reads, row-major (ntypes+1)^2
   std::vector<squeeze::PairParams> params;
@@ -79,6 +79,8 @@ class PairSqueezePowerlaw : public Pair {
   const squeeze::FilmForm &film_form_for(double n);
   std::string pair_coeff_line(int i, int j) const;
   void check_radii_against_cutoff();
+  void mix_coefficients(int i, int j);
+  void warn_if_film_exceeds_spheres(int i, int j);
   squeeze::PowKind pow_kind;    // x^n evaluation, chosen in init for the n values in use
   template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR, int STABLE> void eval();
 

@@ -2,27 +2,30 @@
    squeeze-powerlaw: the LAMMPS API differences between the releases we build against, in one place.
    SPDX-License-Identifier: GPL-2.0-or-later
 
-   Supported: LAMMPS 29 Sep 2021 (Debian bookworm's release) and the 2025/2026 releases.
-   How we tell them apart: lammps.h defines LAMMPS_VERSION_NUMBER (YYYYMMDD) in the releases that
-   have the refactored neighbour requests (Neighbor::add_request, NeighConst) and
-   Modify::get_fix_by_style; 29 Sep 2021 defines neither the macro nor those functions.
+   Supported and tested: LAMMPS 29 Sep 2021 (update 2), 4 Feb 2025 and 4 Jul 2026 (the kk style:
+   2021 and 2025). How we tell them apart: SQUEEZE_LAMMPS_VERSION, the release date YYYYMMDD
+   that our CMake reads from the tree's src/version.h (cmake/SqueezeLammpsVersion.cmake) and
+   passes to every build of these sources; no LAMMPS header defines a number like it.
 
-   Differences handled here:
-   - neighbour list request: 2021 `int i = neighbor->request(this, instance_me)` plus fields of
-     `neighbor->requests[i]`; newer `neighbor->add_request(this, flags)`.
-   - finding fixes by style: 2021 `modify->find_fix_by_style()` (an index); newer
-     `modify->get_fix_by_style()` (a vector of Fix pointers).
+   Differences handled here (all changed in LAMMPS 24 Mar 2022, doc/src/Developer_updating.rst):
+   - neighbour list request: 2021 `neighbor->request(this, instance_me)` plus fields of
+     `neighbor->requests[i]`; since then `neighbor->add_request(this, flags)` and NeighRequest
+     setters (its fields are protected).
+   - finding fixes by style: 2021 loops over `modify->fix`; since then `modify->get_fix_by_style()`.
    - pair-owned per-atom communication: 2021 `comm->forward_comm_pair(pair)` and
-     `reverse_comm_pair`; newer `comm->forward_comm(pair)` and `reverse_comm`.
+     `reverse_comm_pair`; since then overloads `comm->forward_comm(pair)` and `reverse_comm`.
+   - yes/no keywords: utils::logical() is not in 29 Sep 2021; squeeze_compat::logical() reads
+     the same words in every release.
    The rest of the Pair API the style uses (error->all with fmt arguments, utils::numeric,
    utils::get_potential_file_path, ev_tally_xyz, single, extract, restart and data hooks) is the
-   same in both.
+   same in all of them.
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_COMPAT_H
 #define SQUEEZE_COMPAT_H
 
 #include "comm.h"
+#include "error.h"
 #include "fix.h"
 #include "lammps.h"
 #include "modify.h"
@@ -30,13 +33,18 @@
 #include "pair.h"
 #include "utils.h"
 
+#include <cctype>
 #include <string>
 #include <vector>
 
-#if defined(LAMMPS_VERSION_NUMBER)
-#define SQUEEZE_LAMMPS_NEW_API 1
-#else
-#define SQUEEZE_LAMMPS_NEW_API 0
+#ifndef SQUEEZE_LAMMPS_VERSION
+#error "SQUEEZE_LAMMPS_VERSION (YYYYMMDD of src/version.h) is not defined: build with squeeze-powerlaw's CMake"
+#endif
+
+// the first release with the refactored neighbour requests, comm and modify APIs
+#define SQUEEZE_LAMMPS_NEW_API (SQUEEZE_LAMMPS_VERSION >= 20220324)
+
+#if !SQUEEZE_LAMMPS_NEW_API
 #include "neigh_request.h"
 #endif
 
@@ -86,6 +94,19 @@ inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
 #else
   comm->reverse_comm_pair(pair);
 #endif
+}
+
+// A yes/no keyword value (yes/no, on/off, true/false, 1/0), as utils::logical() reads it;
+// anything else is an error naming the keyword, the value and what was expected.
+inline bool logical(LAMMPS_NS::LAMMPS *lmp, const std::string &command, const std::string &keyword,
+                    const std::string &value)
+{
+  std::string lower = value;
+  for (auto &ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (lower == "yes" || lower == "on" || lower == "true" || lower == "1") return true;
+  if (lower == "no" || lower == "off" || lower == "false" || lower == "0") return false;
+  lmp->error->all(FLERR, "{}: {} {}: expected yes or no (or on/off, true/false, 1/0)", command, keyword, value);
+  return false;
 }
 
 }    // namespace squeeze_compat

@@ -4,7 +4,8 @@
 
    Follows LAMMPS's KOKKOS conventions (pair_gran_hooke_history_kokkos.cpp, pair_lj_cut_kokkos.cpp):
    AtomKokkos views with sync/modified by datamask, the neighbour request adjusted after the CPU
-   class made it, per-atom virial in a DualView, fdotr virial for half lists. The physics is the
+   class made it, forces and per-atom virial scattered as NeedDup / AtomicDup choose, per-atom
+   virial in a DualView, fdotr virial for half lists. Only public Kokkos API. The physics is the
    CPU class's squeeze::pair_fpair<KIND>() on the same PairParams, copied to the device once per
    init_one() (restart, run, fix adapt).
 ------------------------------------------------------------------------- */
@@ -35,9 +36,7 @@ using squeeze::PowKind;
 
 template <class DeviceType>
 PairSqueezePowerlawKokkos<DeviceType>::PairSqueezePowerlawKokkos(LAMMPS *lmp) :
-    PairSqueezePowerlaw(lmp), dup_rows(0), neighflag(HALF), nlocal(0), nall(0),
-    scatter_request(SqueezeThreads<DeviceType>::available ? SQUEEZE_SCATTER_PRIVATE : SQUEEZE_SCATTER_ATOMIC),
-    scatter_given(false)
+    PairSqueezePowerlaw(lmp), neighflag(HALF), nlocal(0), nall(0)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -55,32 +54,12 @@ template <class DeviceType> PairSqueezePowerlawKokkos<DeviceType>::~PairSqueezeP
   vatom = nullptr;
 }
 
-/* ----------------------------------------------------------------------
-   pair_style squeeze/powerlaw/kk [coeffs FILE] [form NAME] [scatter atomic|duplicated]
-   scatter is Kokkos-only (how threads combine forces on shared atoms); the rest is the CPU style's
-------------------------------------------------------------------------- */
-
+// pair_style squeeze/powerlaw/kk takes the CPU style's keywords; a new pair_style command
+// (new coefficient file) invalidates the device tables
 template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::settings(int narg, char **arg)
 {
-  std::vector<char *> rest;
-  for (int iarg = 0; iarg < narg; iarg++) {
-    if (strcmp(arg[iarg], "scatter") == 0) {
-      if (iarg + 1 >= narg)
-        error->all(FLERR, "pair_style squeeze/powerlaw/kk: scatter needs private, duplicated or atomic");
-      const std::string how = arg[iarg + 1];
-      if (how == "atomic") scatter_request = SQUEEZE_SCATTER_ATOMIC;
-      else if (how == "duplicated") scatter_request = SQUEEZE_SCATTER_DUPLICATED;
-      else if (how == "private") scatter_request = SQUEEZE_SCATTER_PRIVATE;
-      else
-        error->all(FLERR, "pair_style squeeze/powerlaw/kk: scatter {}: expected private, duplicated or atomic", how);
-      scatter_given = true;
-      iarg++;
-    } else {
-      rest.push_back(arg[iarg]);
-    }
-  }
   d_cells.clear();
-  PairSqueezePowerlaw::settings(static_cast<int>(rest.size()), rest.data());
+  PairSqueezePowerlaw::settings(narg, arg);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -110,12 +89,6 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
   const bool host = std::is_same<DeviceType, LMPHostType>::value && !std::is_same<DeviceType, LMPDeviceType>::value;
   const bool device = std::is_same<DeviceType, LMPDeviceType>::value;
   squeeze_compat::kokkos_list_request(this, neighbor, host, device, neighflag == FULL);
-
-  if (scatter_given && comm->me == 0 &&
-      ((scatter_request == SQUEEZE_SCATTER_DUPLICATED && !SqueezeCanDuplicate<DeviceType>::value) ||
-       (scatter_request == SQUEEZE_SCATTER_PRIVATE && !SqueezeThreads<DeviceType>::available)))
-    error->warning(FLERR, "pair_style squeeze/powerlaw/kk: scatter {} needs the OpenMP back end; using atomic updates",
-                   scatter_request == SQUEEZE_SCATTER_PRIVATE ? "private" : "duplicated");
 
   // per-type-pair parameters (filled by init_one) and the largest radius per type, on the device
   const int nt = atom->ntypes;
@@ -259,52 +232,75 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(
   }
 }
 
-// tau = m_eff / (dF/dV) per pair inside gapcut, minimum over the list and the ranks: the CPU
-// class's smallest_relaxation_time() with the same core functions, run where the data lives
+// tau = m_eff / (dF/dV) per pair inside gapcut: the CPU class's smallest_relaxation_time() with
+// the same core functions, run where the data lives. A functor, not a lambda: nvcc refuses
+// extended lambdas in protected member functions.
+namespace {
+template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
+  typedef DeviceType device_type;
+  typedef double value_type;
+  typedef ArrayTypes<DeviceType> AT;
+  typename AT::t_neighbors_2d d_neighbors;
+  typename AT::t_int_1d_randomread d_ilist, d_numneigh;
+  typename AT::t_x_array_randomread x;
+  typename AT::t_v_array_randomread v;
+  typename AT::t_float_1d_randomread radius, rmass;
+  typename AT::t_int_1d_randomread type;
+  typename SqueezeParamsDual<DeviceType>::t_dev_const params;
+  double dt;
+
+  KOKKOS_INLINE_FUNCTION void init(double &tau) const { tau = INFINITY; }
+  KOKKOS_INLINE_FUNCTION void join(double &tau, const double &other) const
+  {
+    if (other < tau) tau = other;
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(const int ii, double &tau) const
+  {
+    const int i = d_ilist[ii];
+    for (int jj = 0; jj < d_numneigh[i]; jj++) {
+      const int j = d_neighbors(i, jj) & NEIGHMASK;
+      double rsq = 0.0, dvdx = 0.0;
+      for (int d = 0; d < 3; d++) {
+        const double del = x(i, d) - x(j, d);
+        rsq += del * del;
+        dvdx += (v(i, d) - v(j, d)) * del;
+      }
+      const squeeze::PairParams &p = params(type[i], type[j]);
+      const double reach = radius[i] + radius[j] + p.gapcut;
+      if (rsq > reach * reach) continue;
+      squeeze::PairGeometry geo;
+      const double stop = squeeze::stop_rate_for(p, rmass[i], rmass[j], dt);
+      double F = squeeze::pair_force<KIND>(p, sqrt(rsq), radius[i], radius[j], dvdx, geo, stop);
+      const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
+      if (speed == 0.0) continue;
+      if (F < 0.0) F = -F;
+      const double damping = squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      const double t = squeeze::relaxation_time(rmass[i] * rmass[j] / (rmass[i] + rmass[j]), damping);
+      if (t < tau) tau = t;
+    }
+  }
+};
+}    // namespace
+
+// minimum over the list and the ranks
 template <class DeviceType>
 template <FormKind KIND>
 double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
 {
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
-  const auto d_neighbors = k_list->d_neighbors;
-  const auto d_ilist = k_list->d_ilist;
-  const auto d_numneigh = k_list->d_numneigh;
-  const auto xx = x;
-  const auto vv = v;
-  const auto rad = radius;
-  const auto mass = rmass;
-  const auto tt = type;
-  const auto par = k_params.template view<DeviceType>();
-  const double dt = update->dt;
+  SqueezeRelaxationTime<DeviceType, KIND> kernel;
+  kernel.d_neighbors = k_list->d_neighbors;
+  kernel.d_ilist = k_list->d_ilist;
+  kernel.d_numneigh = k_list->d_numneigh;
+  kernel.x = x;
+  kernel.v = v;
+  kernel.radius = radius;
+  kernel.rmass = rmass;
+  kernel.type = type;
+  kernel.params = k_params.template view<DeviceType>();
+  kernel.dt = update->dt;
   double tau = INFINITY;
-  Kokkos::parallel_reduce(
-      Kokkos::RangePolicy<DeviceType>(0, list->inum),
-      KOKKOS_LAMBDA(const int ii, double &lmin) {
-        const int i = d_ilist[ii];
-        for (int jj = 0; jj < d_numneigh[i]; jj++) {
-          const int j = d_neighbors(i, jj) & NEIGHMASK;
-          double rsq = 0.0, dvdx = 0.0;
-          for (int d = 0; d < 3; d++) {
-            const double del = xx(i, d) - xx(j, d);
-            rsq += del * del;
-            dvdx += (vv(i, d) - vv(j, d)) * del;
-          }
-          const squeeze::PairParams &p = par(tt[i], tt[j]);
-          const double reach = rad[i] + rad[j] + p.gapcut;
-          if (rsq > reach * reach) continue;
-          squeeze::PairGeometry geo;
-          const double stop = squeeze::stop_rate_for(p, mass[i], mass[j], dt);
-          double F = squeeze::pair_force<KIND>(p, sqrt(rsq), rad[i], rad[j], dvdx, geo, stop);
-          const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
-          if (speed == 0.0) continue;
-          if (F < 0.0) F = -F;
-          const double damping = squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
-          const double t = squeeze::relaxation_time(mass[i] * mass[j] / (mass[i] + mass[j]), damping);
-          if (t < lmin) lmin = t;
-        }
-      },
-      Kokkos::Min<double>(tau));
-  if (!(tau < 1e300)) tau = INFINITY;    // no pair inside gapcut: the reducer's identity
+  Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tau);
   double all = tau;
   MPI_Allreduce(&tau, &all, 1, MPI_DOUBLE, MPI_MIN, world);
   return all;
@@ -316,45 +312,53 @@ void PairSqueezePowerlawKokkos<DeviceType>::dispatch(EV_FLOAT &ev)
 {
   const bool newton = force->newton_pair != 0;
   if (neighflag == FULL) {
-    launch<KIND, POW, FULL, 0, SQUEEZE_SCATTER_ATOMIC>(ev);    // no writes to j: newton, scatter unused
+    launch<KIND, POW, FULL, 0>(ev);    // no writes to j: newton unused
   } else if (neighflag == HALF) {
-    if (newton) launch<KIND, POW, HALF, 1, SQUEEZE_SCATTER_ATOMIC>(ev);
-    else launch<KIND, POW, HALF, 0, SQUEEZE_SCATTER_ATOMIC>(ev);
-  } else if (scatter_request == SQUEEZE_SCATTER_PRIVATE && SqueezeThreads<DeviceType>::available) {
-    if (newton) launch<KIND, POW, HALFTHREAD, 1, SQUEEZE_SCATTER_PRIVATE>(ev);
-    else launch<KIND, POW, HALFTHREAD, 0, SQUEEZE_SCATTER_PRIVATE>(ev);
-  } else if (scatter_request == SQUEEZE_SCATTER_DUPLICATED && SqueezeCanDuplicate<DeviceType>::value) {
-    if (newton) launch<KIND, POW, HALFTHREAD, 1, SQUEEZE_SCATTER_DUPLICATED>(ev);
-    else launch<KIND, POW, HALFTHREAD, 0, SQUEEZE_SCATTER_DUPLICATED>(ev);
+    if (newton) launch<KIND, POW, HALF, 1>(ev);
+    else launch<KIND, POW, HALF, 0>(ev);
   } else {
-    if (newton) launch<KIND, POW, HALFTHREAD, 1, SQUEEZE_SCATTER_ATOMIC>(ev);
-    else launch<KIND, POW, HALFTHREAD, 0, SQUEEZE_SCATTER_ATOMIC>(ev);
+    if (newton) launch<KIND, POW, HALFTHREAD, 1>(ev);
+    else launch<KIND, POW, HALFTHREAD, 0>(ev);
   }
 }
 
 template <class DeviceType>
-template <FormKind KIND, PowKind POW, int NEIGHFLAG, int NEWTON_PAIR, int SCATTER>
+template <FormKind KIND, PowKind POW, int NEIGHFLAG, int NEWTON_PAIR>
 void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
 {
-  using Plain = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 0, SCATTER>;
-  using Tally = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 1, SCATTER>;
+  using Plain = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 0>;
+  using Tally = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 1>;
   const int inum = list->inum;
+  // per-thread copies exactly when LAMMPS's NeedDup asks for them (half/thread lists on CPU threads)
+  const bool need_dup = std::is_same<typename NeedDup<NEIGHFLAG, DeviceType>::value,
+                                     Kokkos::Experimental::ScatterDuplicated>::value;
+  auto scatter_into = [&](auto &kernel) {
+    using namespace Kokkos::Experimental;
+    if (need_dup) {
+      kernel.dup_f = create_scatter_view<ScatterSum, ScatterDuplicated>(f);
+      if (vflag_atom) kernel.dup_vatom = create_scatter_view<ScatterSum, ScatterDuplicated>(d_vatom);
+    } else {
+      kernel.ndup_f = create_scatter_view<ScatterSum, ScatterNonDuplicated>(f);
+      if (vflag_atom) kernel.ndup_vatom = create_scatter_view<ScatterSum, ScatterNonDuplicated>(d_vatom);
+    }
+  };
+  auto contribute = [&](auto &kernel) {
+    if (!need_dup) return;
+    Kokkos::Experimental::contribute(f, kernel.dup_f);
+    if (vflag_atom) Kokkos::Experimental::contribute(d_vatom, kernel.dup_vatom);
+  };
   if (vflag_global || vflag_atom) {
     Tally kernel;
     fill_kernel(kernel);
-    scatter_begin(kernel.dup_f);
-    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) private_begin(kernel);
+    scatter_into(kernel);
     Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, inum), kernel, ev);
-    scatter_end(kernel.dup_f);
-    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) private_end();
+    contribute(kernel);
   } else {
     Plain kernel;
     fill_kernel(kernel);
-    scatter_begin(kernel.dup_f);
-    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) private_begin(kernel);
+    scatter_into(kernel);
     Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, inum), kernel);
-    scatter_end(kernel.dup_f);
-    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) private_end();
+    contribute(kernel);
   }
 }
 
@@ -370,7 +374,6 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.rmass = rmass;
   kernel.dt = update->dt;
   kernel.type = type;
-  kernel.d_vatom = d_vatom;
   kernel.d_neighbors = k_list->d_neighbors;
   kernel.d_ilist = k_list->d_ilist;
   kernel.d_numneigh = k_list->d_numneigh;
@@ -379,83 +382,11 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.vflag_global = vflag_global;
   kernel.vflag_atom = vflag_atom;
 }
-// Plain or atomic updates straight into f.
-template <class DeviceType>
-void PairSqueezePowerlawKokkos<DeviceType>::scatter_begin(ForceScatterDirect &sf)
-{
-  sf = ForceScatterDirect(f);
-}
-
-template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::scatter_end(ForceScatterDirect &) {}
-
-// Thread-private copies hold rows [0, dup_rows) >= nall: made again only when the atom count
-// outgrows them (with some headroom), zeroed every step, added into f after the loop.
-template <class DeviceType>
-void PairSqueezePowerlawKokkos<DeviceType>::scatter_begin(ForceScatterDuplicated &sf)
-{
-  const int capacity = static_cast<int>(f.extent(0));
-  if (dup_rows < nall || dup_rows > capacity) {
-    dup_rows = nall + nall / 16 + 64;
-    if (dup_rows > capacity) dup_rows = capacity;
-    dup_f = ForceScatterDuplicated(Kokkos::subview(f, std::make_pair(0, dup_rows), Kokkos::ALL()));
-  } else {
-    dup_f.reset();
-  }
-  sf = dup_f;
-}
-
-template <class DeviceType>
-void PairSqueezePowerlawKokkos<DeviceType>::scatter_end(ForceScatterDuplicated &sf)
-{
-  auto f_rows = Kokkos::subview(f, std::make_pair(0, dup_rows), Kokkos::ALL());
-  Kokkos::Experimental::contribute(f_rows, sf);
-}
-
-// Copies for threads 1.. (thread 0 writes f): made again when the thread count changes or the
-// atom count outgrows them (zero on allocation), kept zero between steps by private_end().
-template <class DeviceType>
-template <class Kernel>
-void PairSqueezePowerlawKokkos<DeviceType>::private_begin(Kernel &kernel)
-{
-  const int copies = SqueezeThreads<DeviceType>::count() - 1;
-  if (static_cast<int>(d_fcopies.extent(0)) != copies || static_cast<int>(d_fcopies.extent(1)) < nall)
-    d_fcopies = Kokkos::View<F_FLOAT **[3], Kokkos::LayoutRight, DeviceType>("pair:squeeze:fcopies", copies,
-                                                                             nall + nall / 16 + 64);
-  if (f.stride(0) != 3) error->one(FLERR, "pair_style squeeze/powerlaw/kk: scatter private needs a row-major f");
-  kernel.f_own = f.data();
-  kernel.f_copies = d_fcopies.data();
-  kernel.copy_stride = d_fcopies.stride(0);
-}
-
-namespace {
-template <class DeviceType> struct SqueezeFoldCopies {
-  typedef DeviceType device_type;
-  typename ArrayTypes<DeviceType>::t_f_array f;
-  Kokkos::View<F_FLOAT **[3], Kokkos::LayoutRight, DeviceType> copies;
-  KOKKOS_INLINE_FUNCTION void operator()(const int i) const
-  {
-    for (int c = 0; c < static_cast<int>(copies.extent(0)); c++)
-      for (int k = 0; k < 3; k++) {
-        f(i, k) += copies(c, i, k);
-        copies(c, i, k) = 0.0;
-      }
-  }
-};
-}    // namespace
-
-template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::private_end()
-{
-  if (d_fcopies.extent(0) == 0) return;
-  Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, nall), SqueezeFoldCopies<DeviceType>{f, d_fcopies});
-}
-
 template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::memory_usage()
 {
   double bytes = PairSqueezePowerlaw::memory_usage();
   bytes += static_cast<double>(k_params.extent(0) * k_params.extent(1)) * sizeof(squeeze::PairParams);
   for (const auto &entry : d_cells) bytes += static_cast<double>(entry.second.extent(0)) * sizeof(double);
-  if (dup_rows) bytes += 3.0 * dup_rows * sizeof(F_FLOAT) * DeviceType::concurrency();
-  bytes += static_cast<double>(d_fcopies.size()) * sizeof(F_FLOAT);
   return bytes;
 }
 

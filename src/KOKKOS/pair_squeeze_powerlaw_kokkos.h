@@ -8,15 +8,10 @@
    tables they point to, and one functor templated on form x neighbour-list flavour x newton x
    virial x scatter method, chosen once per compute().
 
-   Scatter of the force on j (half lists):
-     HALF        one thread: plain writes
-     HALFTHREAD  several threads, pair_style keyword scatter:
-                   private (default on OpenMP): thread 0 adds into f itself, every other thread
-                     into its own copy, folded into f (and zeroed) after the loop over nall rows;
-                   duplicated: Kokkos::ScatterView with one copy per thread (all copies zeroed
-                     and summed into f every step);
-                   atomic: atomic adds into f (always so on GPUs)
-     FULL        each pair twice, no writes to j (package kokkos neigh full)
+   Forces on j (half lists) are combined as every LAMMPS Kokkos pair style does it: through a
+   ScatterView that pair_kokkos.h's NeedDup / AtomicDup make duplicated per thread (half/thread
+   lists on OpenMP), atomic (half/thread lists on GPUs) or plain (half lists, one thread); full
+   lists (package kokkos neigh full, newton off) never write to j.
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -44,58 +39,15 @@ PairStyle(squeeze/powerlaw/kk/host,PairSqueezePowerlawKokkos<LMPHostType>);
 
 namespace LAMMPS_NS {
 
-// how concurrent force updates on j are resolved for HALFTHREAD lists
-enum : int { SQUEEZE_SCATTER_ATOMIC = 0, SQUEEZE_SCATTER_DUPLICATED = 1, SQUEEZE_SCATTER_PRIVATE = 2 };
-
-// thread-private force copies only make sense for CPU thread back ends
-template <class ExecSpace> struct SqueezeCanDuplicate {
-  static constexpr bool value = false;
-};
-#ifdef KOKKOS_ENABLE_OPENMP
-template <> struct SqueezeCanDuplicate<Kokkos::OpenMP> {
-  static constexpr bool value = true;
-};
-#endif
-#ifdef KOKKOS_ENABLE_THREADS
-template <> struct SqueezeCanDuplicate<Kokkos::Threads> {
-  static constexpr bool value = true;
-};
-#endif
-
-// thread rank and count inside a parallel region, for SQUEEZE_SCATTER_PRIVATE (OpenMP only)
-template <class ExecSpace> struct SqueezeThreads {
-  static constexpr bool available = false;
-  static int count() { return 1; }
-  KOKKOS_INLINE_FUNCTION static int rank() { return 0; }
-};
-#ifdef KOKKOS_ENABLE_OPENMP
-template <> struct SqueezeThreads<Kokkos::OpenMP> {
-  static constexpr bool available = true;
-  static int count() { return Kokkos::OpenMP::impl_thread_pool_size(); }
-  KOKKOS_INLINE_FUNCTION static int rank() { return Kokkos::OpenMP::impl_thread_pool_rank(); }
-};
-#endif
-
-// ScatterView duplication and contribution for a neighbour-list flavour and scatter method
-template <int NEIGHFLAG, int SCATTER, class ExecSpace> struct SqueezeScatter {
-  using duplication = Kokkos::Experimental::ScatterNonDuplicated;
-  using contribution = Kokkos::Experimental::ScatterNonAtomic;
-};
-template <class ExecSpace> struct SqueezeScatter<HALFTHREAD, SQUEEZE_SCATTER_ATOMIC, ExecSpace> {
-  using duplication = Kokkos::Experimental::ScatterNonDuplicated;
-  using contribution = Kokkos::Experimental::ScatterAtomic;
-};
-template <class ExecSpace> struct SqueezeScatter<HALFTHREAD, SQUEEZE_SCATTER_DUPLICATED, ExecSpace> {
-  static constexpr bool dup = SqueezeCanDuplicate<ExecSpace>::value;
-  using duplication = typename std::conditional<dup, Kokkos::Experimental::ScatterDuplicated,
-                                                Kokkos::Experimental::ScatterNonDuplicated>::type;
-  using contribution = typename std::conditional<dup, Kokkos::Experimental::ScatterNonAtomic,
-                                                 Kokkos::Experimental::ScatterAtomic>::type;
-};
-
+// the force (and per-atom virial) as LAMMPS's Kokkos styles scatter it, duplicated or not
 template <class DeviceType, class Duplication>
 using SqueezeForceScatter =
     Kokkos::Experimental::ScatterView<F_FLOAT *[3], typename DAT::t_f_array::array_layout,
+                                      typename KKDevice<DeviceType>::value, Kokkos::Experimental::ScatterSum,
+                                      Duplication>;
+template <class DeviceType, class Duplication>
+using SqueezeVirialScatter =
+    Kokkos::Experimental::ScatterView<F_FLOAT *[6], typename DAT::t_virial_array::array_layout,
                                       typename KKDevice<DeviceType>::value, Kokkos::Experimental::ScatterSum,
                                       Duplication>;
 
@@ -109,14 +61,15 @@ using SqueezeParamsDual = Kokkos::DualView<squeeze::PairParams **, Kokkos::Layou
    x^n is evaluated (squeeze_pair.h), as the CPU style chose it for the n values in use.
 ------------------------------------------------------------------------- */
 
-template <class DeviceType, squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR, int EVFLAG,
-          int SCATTER>
+template <class DeviceType, squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR, int EVFLAG>
 struct PairSqueezePowerlawKernel {
   typedef DeviceType device_type;
   typedef ArrayTypes<DeviceType> AT;
   typedef EV_FLOAT value_type;
-  using scatter = SqueezeScatter<NEIGHFLAG, SCATTER, DeviceType>;
-  using force_scatter = SqueezeForceScatter<DeviceType, typename scatter::duplication>;
+  using Dup = Kokkos::Experimental::ScatterDuplicated;
+  using NonDup = Kokkos::Experimental::ScatterNonDuplicated;
+  using NeedDup_t = typename NeedDup<NEIGHFLAG, DeviceType>::value;
+  using Atomic_t = typename AtomicDup<NEIGHFLAG, DeviceType>::value;
 
   typename AT::t_x_array_randomread x;
   typename AT::t_v_array_randomread v;
@@ -124,17 +77,14 @@ struct PairSqueezePowerlawKernel {
   typename AT::t_float_1d_randomread rmass;    // for vreg auto (atom_style sphere has rmass)
   double dt = 0.0;
   typename AT::t_int_1d_randomread type;
-  force_scatter dup_f;
-  typename AT::t_virial_array d_vatom;
+  SqueezeForceScatter<DeviceType, Dup> dup_f;
+  SqueezeForceScatter<DeviceType, NonDup> ndup_f;
+  SqueezeVirialScatter<DeviceType, Dup> dup_vatom;
+  SqueezeVirialScatter<DeviceType, NonDup> ndup_vatom;
   typename AT::t_neighbors_2d d_neighbors;
   typename AT::t_int_1d_randomread d_ilist;
   typename AT::t_int_1d_randomread d_numneigh;
   typename SqueezeParamsDual<DeviceType>::t_dev_const params;
-  // SQUEEZE_SCATTER_PRIVATE: thread 0 writes f (f_own), thread t > 0 the copy at f_copies +
-  // (t - 1) * copy_stride; both row-major (rows, 3)
-  F_FLOAT *f_own = nullptr;
-  F_FLOAT *f_copies = nullptr;
-  std::size_t copy_stride = 0;
   int nlocal;
   int vflag_global, vflag_atom;
 
@@ -151,12 +101,8 @@ struct PairSqueezePowerlawKernel {
   KOKKOS_INLINE_FUNCTION
   void pair_loop(const int ii, EV_FLOAT &ev) const
   {
-    auto a_f = dup_f.template access<typename scatter::contribution>();
-    F_FLOAT *f_mine = f_own;
-    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) {
-      const int t = SqueezeThreads<DeviceType>::rank();
-      if (t > 0) f_mine = f_copies + (t - 1) * copy_stride;
-    }
+    auto v_f = ScatterViewHelper<NeedDup_t, decltype(dup_f), decltype(ndup_f)>::get(dup_f, ndup_f);
+    auto a_f = v_f.template access<Atomic_t>();
 
     const int i = d_ilist[ii];
     const X_FLOAT xtmp = x(i, 0), ytmp = x(i, 1), ztmp = x(i, 2);
@@ -185,27 +131,15 @@ struct PairSqueezePowerlawKernel {
       fytmp += fy;
       fztmp += fz;
       if (NEIGHFLAG != FULL && (NEWTON_PAIR || j < nlocal)) {
-        if (SCATTER == SQUEEZE_SCATTER_PRIVATE) {
-          f_mine[3 * j] -= fx;
-          f_mine[3 * j + 1] -= fy;
-          f_mine[3 * j + 2] -= fz;
-        } else {
-          a_f(j, 0) -= fx;
-          a_f(j, 1) -= fy;
-          a_f(j, 2) -= fz;
-        }
+        a_f(j, 0) -= fx;
+        a_f(j, 1) -= fy;
+        a_f(j, 2) -= fz;
       }
       if (EVFLAG) tally(ev, i, j, fx, fy, fz, delx, dely, delz);
     }
-    if (SCATTER == SQUEEZE_SCATTER_PRIVATE) {
-      f_mine[3 * i] += fxtmp;
-      f_mine[3 * i + 1] += fytmp;
-      f_mine[3 * i + 2] += fztmp;
-    } else {
-      a_f(i, 0) += fxtmp;
-      a_f(i, 1) += fytmp;
-      a_f(i, 2) += fztmp;
-    }
+    a_f(i, 0) += fxtmp;
+    a_f(i, 1) += fytmp;
+    a_f(i, 2) += fztmp;
   }
 
   // Virial of one pair, as Pair::ev_tally_xyz of the CPU style: full lists see each pair twice
@@ -228,9 +162,8 @@ struct PairSqueezePowerlawKernel {
       }
     }
     if (vflag_atom) {
-      Kokkos::View<F_FLOAT *[6], typename DAT::t_virial_array::array_layout, typename KKDevice<DeviceType>::value,
-                   Kokkos::MemoryTraits<AtomicF<NEIGHFLAG>::value>>
-          a_vatom = d_vatom;
+      auto v_vatom = ScatterViewHelper<NeedDup_t, decltype(dup_vatom), decltype(ndup_vatom)>::get(dup_vatom, ndup_vatom);
+      auto a_vatom = v_vatom.template access<Atomic_t>();
       if (NEIGHFLAG == FULL || NEWTON_PAIR || i < nlocal)
         for (int k = 0; k < 6; k++) a_vatom(i, k) += 0.5 * vir[k];
       if (NEIGHFLAG != FULL && (NEWTON_PAIR || j < nlocal))
@@ -255,8 +188,6 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   double init_one(int, int) override;
   double memory_usage() override;
 
-  int scatter_method() const { return scatter_request; }
-
  protected:
   typename AT::t_x_array_randomread x;
   typename AT::t_v_array_randomread v;
@@ -274,33 +205,15 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   std::vector<std::pair<const double *, Kokkos::View<double *, DeviceType>>> d_cells;
   Kokkos::View<double *, DeviceType> d_maxrad;
 
-  // force updates: straight into f (plain or atomic), or via thread-private copies (HALFTHREAD +
-  // duplicated), which are kept between steps
-  using ForceScatterDirect = SqueezeForceScatter<DeviceType, Kokkos::Experimental::ScatterNonDuplicated>;
-  using ForceScatterDuplicated = SqueezeForceScatter<DeviceType, Kokkos::Experimental::ScatterDuplicated>;
-  ForceScatterDuplicated dup_f;
-  int dup_rows;
-  void scatter_begin(ForceScatterDirect &);
-  void scatter_end(ForceScatterDirect &);
-  void scatter_begin(ForceScatterDuplicated &);
-  void scatter_end(ForceScatterDuplicated &);
-  // SQUEEZE_SCATTER_PRIVATE: copies for threads 1.., (threads - 1, rows >= nall, 3), zero between steps
-  Kokkos::View<F_FLOAT **[3], Kokkos::LayoutRight, DeviceType> d_fcopies;
-  template <class Kernel> void private_begin(Kernel &kernel);
-  void private_end();
-
   int neighflag;
   int nlocal, nall;
-  int scatter_request;    // SQUEEZE_SCATTER_*
-  bool scatter_given;
 
   const double *device_table(const double *host_cells);
   void check_radii_on_device();
   // the stiffness diagnostic of the CPU class, as a device reduction over the same pair_force()
   template <squeeze::FormKind KIND> double smallest_relaxation_time_kk();
   template <squeeze::FormKind KIND, squeeze::PowKind POW> void dispatch(EV_FLOAT &ev);
-  template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR, int SCATTER>
-  void launch(EV_FLOAT &ev);
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR> void launch(EV_FLOAT &ev);
   template <class Kernel> void fill_kernel(Kernel &kernel);
 
   friend void pair_virial_fdotr_compute<PairSqueezePowerlawKokkos>(PairSqueezePowerlawKokkos *);

@@ -1,5 +1,6 @@
 # squeeze/powerlaw/kk against squeeze/powerlaw on in.kokkos-suspension: Kokkos with 1 thread,
-# 2 threads (private, duplicated and atomic scatter; half and full lists), and 2 MPI ranks x 1 thread.
+# 2 threads (half list, made half/thread by LAMMPS; full list with newton off, as LAMMPS requires
+# since 2022), and 2 MPI ranks x 1 thread.
 # Per-atom forces must agree with the CPU style to 1e-12 relative after run 0 and to 1e-9 after
 # 100 steps (compare_forces.awk: |df| <= tol (|f| + tol max|f|)).
 # cmake -DLMP=... -DMPIEXEC=... -DDECK=... -DAWK=compare_forces.awk -DWORK=... -P kokkos_suspension.cmake
@@ -12,13 +13,11 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "set-up run failed (exit ${rc})")
 endif()
 
-set(runs cpu kk1 kk2 kk2-duplicated kk2-atomic kk2-full mpi2-kk1)
+set(runs cpu kk1 kk2 kk2-full mpi2-kk1)
 set(cmd_cpu ${LMP} ${common})
 set(cmd_kk1 ${LMP} -k on t 1 -sf kk ${common})
 set(cmd_kk2 ${LMP} -k on t 2 -sf kk ${common})
-set(cmd_kk2-duplicated ${LMP} -k on t 2 -sf kk ${common} -var style "squeeze/powerlaw scatter duplicated")
-set(cmd_kk2-atomic ${LMP} -k on t 2 -sf kk ${common} -var style "squeeze/powerlaw scatter atomic")
-set(cmd_kk2-full ${LMP} -k on t 2 -sf kk -pk kokkos neigh full ${common})
+set(cmd_kk2-full ${LMP} -k on t 2 -sf kk -pk kokkos neigh full newton off ${common})
 set(cmd_mpi2-kk1 ${MPIEXEC} --oversubscribe --allow-run-as-root -np 2 ${LMP} -k on t 1 -sf kk ${common})
 foreach(run ${runs})
   execute_process(COMMAND ${cmd_${run}} -var dump ${WORK}/forces.${run} WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc)

@@ -12,9 +12,10 @@
         - forces per atom with the CPU style: |f_kk - f_cpu| <= 1e-13 |f_cpu|; stress and the sum
           of the per-atom virial (compute stress/atom) to 1e-13 of their largest component;
      3. restarts the Kokkos run from its restart file: forces as the reference.
-   Variants: half list (package kokkos default), full list (neigh full) and, with several
-   threads, the scatter methods duplicated and atomic (pair_style ... scatter X) besides the
-   default (private).
+   Variants: half list (package kokkos default; with several threads LAMMPS makes it a
+   half/thread list and the style combines the threads' forces as LAMMPS's NeedDup/AtomicDup
+   choose: duplicated on OpenMP) and full list (neigh full, which LAMMPS allows with newton off
+   only since 2022, so it runs with newton off in every release).
    Kokkos can be initialised once per process, so the thread count is fixed per run of this
    program: SQUEEZE_KK_THREADS (default 1); ctest runs it with 1 and 2 threads.
    The `form exact` case must fail with the Kokkos style's error message.
@@ -68,19 +69,14 @@ int kokkos_threads()
 struct Variant {
   std::string name;
   std::vector<std::string> args;    // command line after the common part
-  std::string style_extra;          // appended to the pair_style line
+  bool needs_newton_off;
 };
 
 std::vector<Variant> kokkos_variants()
 {
   const std::string t = std::to_string(kokkos_threads());
-  std::vector<Variant> all = {{"kk t" + t + " half", {"-k", "on", "t", t, "-sf", "kk"}, ""},
-                              {"kk t" + t + " full", {"-k", "on", "t", t, "-sf", "kk", "-pk", "kokkos", "neigh", "full"}, ""}};
-  if (kokkos_threads() > 1) {
-    all.push_back({"kk t" + t + " half, scatter duplicated", {"-k", "on", "t", t, "-sf", "kk"}, " scatter duplicated"});
-    all.push_back({"kk t" + t + " half, scatter atomic", {"-k", "on", "t", t, "-sf", "kk"}, " scatter atomic"});
-  }
-  return all;
+  return {{"kk t" + t + " half", {"-k", "on", "t", t, "-sf", "kk"}, false},
+          {"kk t" + t + " full", {"-k", "on", "t", t, "-sf", "kk", "-pk", "kokkos", "neigh", "full"}, true}};
 }
 
 struct State {
@@ -111,16 +107,13 @@ State state_of(LAMMPS *lmp)
 
 class LammpsRun {
  public:
-  LammpsRun(const std::vector<std::string> &extra, const std::string &style_extra, bool newton) :
-      style_extra(style_extra), newton(newton)
+  LammpsRun(const std::vector<std::string> &extra, bool newton) : newton(newton)
   {
     std::vector<std::string> words = {"PairStyleKokkos", "-log", "none", "-echo", "screen", "-nocite"};
     words.insert(words.end(), extra.begin(), extra.end());
     std::vector<char *> argv;
     for (auto &w : words) argv.push_back(&w[0]);
-    if (!verbose) ::testing::internal::CaptureStdout();
-    lmp = new LAMMPS(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD);
-    if (!verbose) ::testing::internal::GetCapturedStdout();
+    quiet([&] { lmp = new LAMMPS(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD); });
   }
   ~LammpsRun()
   {
@@ -138,8 +131,8 @@ class LammpsRun {
       cmd(std::string("variable newton_pair index ") + (newton ? "on" : "off"));
       cmd("variable input_dir index " + INPUT_FOLDER);
       for (auto &c : test_config.pre_commands) cmd(c);
-      lmp->input->file((INPUT_FOLDER + PATH_SEP + test_config.input_file).c_str());
-      cmd("pair_style " + test_config.pair_style + style_extra);
+      lmp->input->file((INPUT_FOLDER + "/" + test_config.input_file).c_str());
+      cmd("pair_style " + test_config.pair_style);
       for (auto &c : test_config.pair_coeff) cmd("pair_coeff " + c);
       for (auto &c : test_config.post_commands) cmd(c);
       cmd("compute squeeze_sa all stress/atom NULL pair");
@@ -191,8 +184,7 @@ class LammpsRun {
     return test_config.basename + ".kk" + std::to_string(kokkos_threads()) + ".restart";
   }
 
-  LAMMPS *lmp;
-  std::string style_extra;
+  LAMMPS *lmp = nullptr;
   bool newton;
 };
 
@@ -252,7 +244,7 @@ TEST(PairStyleKokkos, against_reference_and_cpu)
 
   for (const bool newton : {true, false}) {
     const std::string nt = newton ? "newton on" : "newton off";
-    LammpsRun cpu({}, "", newton);
+    LammpsRun cpu({}, newton);
     cpu.init();
     const State cpu_init = state_of(cpu.lmp);
     cpu.run();
@@ -260,8 +252,9 @@ TEST(PairStyleKokkos, against_reference_and_cpu)
     expect_reference(cpu_init, test_config.init_forces, test_config.init_stress, eps, eps, "cpu init, " + nt);
 
     for (const auto &variant : kokkos_variants()) {
+      if (variant.needs_newton_off && newton) continue;
       const std::string what = variant.name + ", " + nt;
-      LammpsRun kk(variant.args, variant.style_extra, newton);
+      LammpsRun kk(variant.args, newton);
       kk.init();
       ASSERT_EQ(kk.style(), test_config.pair_style.substr(0, test_config.pair_style.find(' ')) + "/kk") << what;
       const State kk_init = state_of(kk.lmp);
@@ -285,7 +278,7 @@ TEST(PairStyleKokkos, exact_is_refused)
 {
   if (!LAMMPS::is_installed_pkg("KOKKOS")) GTEST_SKIP() << "LAMMPS without KOKKOS";
   if (!is_exact_case()) GTEST_SKIP() << "only for form exact";
-  LammpsRun kk(kokkos_variants().front().args, "", true);
+  LammpsRun kk(kokkos_variants().front().args, true);
   std::string message;
   try {
     kk.init();

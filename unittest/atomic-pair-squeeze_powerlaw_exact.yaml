@@ -2,7 +2,7 @@
 lammps_version: 29 Sep 2021
 date_generated: Mon Dec 14 17:59:11 2026
 epsilon: 2e-13
-skip_tests: single
+skip_tests: single kokkos_omp
 prerequisites: ! |
   atom sphere
   pair squeeze/powerlaw
