@@ -10,6 +10,7 @@ endif()
 set(BUILD_MPI ON CACHE BOOL "")
 set(BUILD_OMP ON CACHE BOOL "")
 set(PKG_GRANULAR ON CACHE BOOL "")
+set(PKG_COLLOID ON CACHE BOOL "")  # pair lubricate: the n = 1 reference of the unit tests
 set(PKG_KOKKOS ${SQUEEZE_KOKKOS} CACHE BOOL "")
 set(Kokkos_ENABLE_OPENMP ON CACHE BOOL "")
 set(Kokkos_ENABLE_SERIAL ON CACHE BOOL "")
