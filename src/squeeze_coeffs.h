@@ -86,8 +86,14 @@ struct CoeffEntry {
   int line = 0;
 };
 
-// tolerance for matching a requested n to a file's n (files print n with 17 digits)
-static constexpr double N_MATCH_TOLERANCE = 1e-9;
+// A requested n matches a file's n within this relative difference, so that 1/3 typed with nine
+// or more digits, or as $(1/3), finds the entry fitted for 1/3; distinct n of one file are
+// further apart (the fitter refuses closer ones). 1e-15 absolute lets n = 0 match itself.
+static constexpr double N_MATCH_RELATIVE = 1e-9;
+inline bool n_matches(double requested, double stored)
+{
+  return std::fabs(requested - stored) <= N_MATCH_RELATIVE * std::fabs(stored) + 1e-15;
+}
 
 struct CoeffFile {
   std::string path;
@@ -100,7 +106,7 @@ struct CoeffFile {
   const CoeffEntry *find(double n) const
   {
     for (const auto &e : entries)
-      if (std::fabs(e.n - n) <= N_MATCH_TOLERANCE) return &e;
+      if (n_matches(n, e.n)) return &e;
     return nullptr;
   }
 
@@ -124,10 +130,15 @@ struct CoeffFile {
   }
 };
 
-inline std::string fit_command_hint(double n, FormKind kind)
+// How to get n into a file: `add` merges it into an existing file (fit -o would replace it).
+inline std::string fit_command_hint(double n, FormKind kind, const std::string &existing = "")
 {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "squeeze-fit fit --form %s --n %.10g -o FILE", form_name(kind), n);
+  char buf[320];
+  if (!existing.empty())
+    std::snprintf(buf, sizeof buf, "squeeze-fit add %s --n %.10g (into a copy of the file, if it is not yours)",
+                  existing.c_str(), n);
+  else
+    std::snprintf(buf, sizeof buf, "squeeze-fit fit --form %s --n %.10g -o FILE", form_name(kind), n);
   return buf;
 }
 
@@ -244,7 +255,7 @@ inline CoeffFile read_coeff_file(const std::string &path, const std::vector<doub
     e.n = ts.number("flow index n");
     if (e.n < 0.0) ts.fail("flow index n must be >= 0, got " + detail::fmt_n(e.n));
     for (std::size_t k = 0; k < file.all_n.size(); ++k)
-      if (std::fabs(file.all_n[k] - e.n) <= N_MATCH_TOLERANCE)
+      if (n_matches(e.n, file.all_n[k]) || n_matches(file.all_n[k], e.n))
         ts.fail("duplicate entry for n = " + detail::fmt_n(e.n) + " (first at line " +
                 std::to_string(first_line[k]) + ")");
     ts.expect("max_rel_error");
@@ -267,7 +278,7 @@ inline CoeffFile read_coeff_file(const std::string &path, const std::vector<doub
     file.all_n.push_back(e.n);
     first_line.push_back(e.line);
     bool keep = only_n.empty();
-    for (double m : only_n) keep = keep || std::fabs(m - e.n) <= N_MATCH_TOLERANCE;
+    for (double m : only_n) keep = keep || n_matches(m, e.n);
     if (keep) file.entries.push_back(std::move(e));
   }
   if (file.all_n.empty()) ts.fail("file has no entries ('n VALUE max_rel_error E values K')");
@@ -408,7 +419,34 @@ inline FilmFormStore make_exact_form(double n)
   return store;
 }
 
-// kind: the file's form; entry: one row of that file
+// A4, A5, B3: use the fit on [c_lo, c_hi] only and continue it beyond (paper_form_continued).
+// The fit must be positive there, or it would attract on approach: checked on a dense grid.
+inline void set_paper_form_range(FilmForm &form, double c_lo, double c_hi)
+{
+  const double fit_lo = film_integral(form, c_lo), fit_hi = film_integral(form, c_hi);
+  constexpr int points = 2001;
+  for (int k = 0; k < points; ++k) {
+    const double c = c_lo * std::pow(c_hi / c_lo, static_cast<double>(k) / (points - 1));
+    const double f = film_integral(form, c);
+    if (!(f > 0.0)) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "form %s entry n = %.10g gives f = %.3g <= 0 at c = %.4g inside its c_range "
+                    "[%g, %g] (a force that attracts on approach); refit it (e.g. squeeze-fit fit "
+                    "--weights relative) or use form OCTAVE",
+                    form_name(form.kind), form.n, f, c, c_lo, c_hi);
+      throw CoeffFileError(buf);
+    }
+  }
+  form.c_lo = c_lo;
+  form.c_hi = c_hi;
+  form.f_lo = fit_lo;
+  form.f_hi = fit_hi;
+  paper_continuation_powers(form.n, form.lo_power, form.hi_power);
+}
+
+// kind: the file's form; entry: one row of that file. The overload with the file's c range is
+// what the pair styles and `squeeze-fit eval` use; this one gives the bare fit (fitter, checks).
 inline FilmFormStore make_film_form(FormKind kind, const CoeffEntry &entry)
 {
   FilmFormStore store = make_exact_form(entry.n);
@@ -426,6 +464,19 @@ inline FilmFormStore make_film_form(FormKind kind, const CoeffEntry &entry)
   } else if (kind != FormKind::EXACT) {
     std::copy(entry.values.begin(), entry.values.end(), store.form.coeff);
     store.form.b3_power = 2.0 * entry.n - 1.0;
+  }
+  return store;
+}
+
+inline FilmFormStore make_film_form(const CoeffFile &file, const CoeffEntry &entry)
+{
+  FilmFormStore store = make_film_form(file.form, entry);
+  if (file.form != FormKind::OCTAVE) {
+    try {
+      set_paper_form_range(store.form, file.c_min, file.c_max);
+    } catch (CoeffFileError &e) {
+      throw CoeffFileError(file.path + ":" + std::to_string(entry.line) + ": " + e.what());
+    }
   }
   return store;
 }

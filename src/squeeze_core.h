@@ -162,6 +162,12 @@ struct FilmForm {
   double a = 0.0, b = 0.0;          // (n+3)/2, (3n-1)/2
   double far_p[octave::FAR_COEFFS] = {};
   double far_q[octave::FAR_COEFFS] = {};
+  // A4, A5, B3: the c range of the file, where the fit is used as it is, and the form's values at
+  // its ends; outside it f is continued (paper_form_continued). The defaults, no range, leave the
+  // bare fit, as the fitter and the benchmark measure it.
+  double c_lo = 0.0, c_hi = INFINITY;
+  double f_lo = 0.0, f_hi = 0.0;
+  double lo_power = 0.0, hi_power = 0.0;    // see paper_continuation_powers
 };
 
 // Chebyshev series sum_k coef[k] T_k(x), x in [-1, 1], by Clenshaw's recurrence
@@ -227,13 +233,40 @@ SQUEEZE_FUNCTION double paper_b3(const double *B, double power_2n_minus_1, doubl
   return x * x * (B[0] + y * (B[1] + B[2] / (1.0 + c)));
 }
 
+// The papers' fits go negative or turn over outside the c range they were fitted on (A5 of the
+// shipped file: f(1, 2500) = -2e-8, an attraction on approach). Outside [c_lo, c_hi] f is
+// therefore continued from the form's value at the nearer end with the exact law's exponents:
+//   c > c_hi:  f = f_hi (c_hi / c)^q,                q = min((n+3)/2, 2n+1), the large-c exponent
+//   c < c_lo:  f = f_lo ((1 + c_lo) / (1 + c))^p,    p = (2n+1)(n+3)/(n+5), the slope at c = 0
+// Both stay positive, meet the form at the ends, and keep F ~ s0^-(2n+1) f(B^2/(R s0)) from
+// falling as the gap closes: d ln f / d ln c = -q >= -(2n+1), -p c/(1+c) > -(2n+1).
+inline void paper_continuation_powers(double n, double &lo_power, double &hi_power)
+{
+  lo_power = (2.0 * n + 1.0) * (n + 3.0) / (n + 5.0);
+  hi_power = std::fmin(exponent_a(n), 2.0 * n + 1.0);
+}
+
+SQUEEZE_FUNCTION double paper_form_continued(const FilmForm &form, double c)
+{
+  if (c > form.c_hi) return form.f_hi * std::pow(form.c_hi / c, form.hi_power);
+  return form.f_lo * std::pow((1.0 + form.c_lo) / (1.0 + c), form.lo_power);
+}
+
+template <FormKind KIND> SQUEEZE_FUNCTION double paper_form_fit(const FilmForm &form, double c)
+{
+  if (KIND == FormKind::A5) return paper_a5(form.coeff, c);
+  if (KIND == FormKind::A4) return paper_a4(form.coeff, c);
+  return paper_b3(form.coeff, form.b3_power, c);
+}
+
 // f(n, c) by the form's kind. EXACT is host-only (see film_integral_reference).
 template <FormKind KIND> SQUEEZE_FUNCTION double film_integral(const FilmForm &form, double c)
 {
   if (KIND == FormKind::OCTAVE) return octave_table(form, c);
-  if (KIND == FormKind::A5) return paper_a5(form.coeff, c);
-  if (KIND == FormKind::A4) return paper_a4(form.coeff, c);
-  if (KIND == FormKind::B3) return paper_b3(form.coeff, form.b3_power, c);
+  if (KIND == FormKind::A5 || KIND == FormKind::A4 || KIND == FormKind::B3) {
+    if (c < form.c_lo || c > form.c_hi) return paper_form_continued(form, c);
+    return paper_form_fit<KIND>(form, c);
+  }
   return 0.0;
 }
 
@@ -321,14 +354,16 @@ SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, 
    overshoot for dt < tau = m_eff / (dF/dV) and unstable beyond 2 tau.
 ------------------------------------------------------------------------- */
 
-// dF/dV at approach speed `speed` >= 0 for a force of magnitude F there. At speed 0 the slope of
-// the linear law is the force at vreg divided by vreg: force_at_vreg (0 when vreg = 0).
-SQUEEZE_FUNCTION double damping_coefficient(double F, double speed, double n, double vreg,
-                                            double force_at_vreg)
+// dF/dV at approach speed `speed` >= 0 for a force of magnitude F there. At speed 0, where F = 0
+// says nothing about the slope, it comes from A, the force at unit speed of the power law
+// (F = A V^n above vreg): A vreg^(n-1) on the linear law below vreg > 0; without it A for n = 1
+// (F = A V), 0 for n > 1 and infinite for n < 1 (V^n has a vertical tangent at 0).
+SQUEEZE_FUNCTION double damping_coefficient(double F, double speed, double n, double vreg, double A)
 {
   if (speed >= vreg && speed > 0.0) return n * F / speed;
   if (speed > 0.0) return F / speed;
-  return vreg > 0.0 ? force_at_vreg / vreg : (n < 1.0 ? INFINITY : (n == 1.0 ? INFINITY : 0.0));
+  if (vreg > 0.0) return A * std::pow(vreg, n - 1.0);
+  return n < 1.0 ? INFINITY : (n == 1.0 ? A : 0.0);
 }
 
 // Relaxation time of the pair's relative normal motion, tau = m_eff / (dF/dV)
