@@ -26,17 +26,25 @@ struct TwoSpheres {
   const squeeze::FilmForm *form = nullptr;
 
   double m_eff() const { return m1 * m2 / (m1 + m2); }
-  double R() const { return squeeze::effective_radius(R1, R2); }
+  // 1/R = 1/(2 R1) + 1/(2 R2), eq. (4): typed here, not taken from the pair code it checks
+  double R() const { return 1.0 / (0.5 / R1 + 0.5 / R2); }
 
-  // signed squeeze force on the relative motion (> 0 opposes approach V > 0)
+  // signed squeeze force on the relative motion (> 0 opposes approach V > 0): eq. (1) typed out
+  // (gap floor max(smin, 1e-9 R), linear law below vreg), in logarithms so that SI-sized inputs
+  // stay in range; only f(n, c) is shared with the code under test, and f is checked against
+  // the reference on its own (tests/test_shipped_files.cpp)
   double squeeze(double s, double V) const
   {
     const double R = this->R(), B = film_ratio * R;
-    const double floor = std::fmax(smin, squeeze::SMIN_FLOOR * R);
-    const double s0 = std::fmax(s, floor);
-    const double c = squeeze::film_parameter(B, R, s0);
+    const double s0 = std::fmax(s, std::fmax(smin, 1e-9 * R));
+    const double c = B * B / (R * s0);
     const double f = form ? squeeze::film_integral(*form, c) : squeeze::film_integral_reference(n, c);
-    const double F = squeeze::squeeze_force(squeeze::force_prefactor(K, n), f, std::fabs(V), vreg, n, B, s0);
+    const double speed = std::fabs(V);
+    if (speed == 0.0) return 0.0;
+    const double log_law = speed < vreg ? std::log(speed) + (n - 1.0) * std::log(vreg) : n * std::log(speed);
+    const double log_pre = n == 0.0 ? 0.0 : n * std::log((2.0 * n + 1.0) / n);
+    const double F = 2.0 * 3.14159265358979323846 * K * f *
+        std::exp(log_pre + log_law + (n + 3.0) * std::log(B) - (2.0 * n + 1.0) * std::log(s0));
     return V >= 0 ? F : -F;
   }
 
