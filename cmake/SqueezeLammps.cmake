@@ -37,7 +37,10 @@ endif()
 
 add_subdirectory(${SQUEEZE_LAMMPS_DIR}/cmake lammps)
 target_include_directories(lammps PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(lammps PRIVATE SQUEEZE_POTENTIALS_DIR="${SQUEEZE_POTENTIALS_DIR}")
+# the shipped coefficient files go where LAMMPS installs its potentials (found at run time
+# through $LAMMPS_POTENTIALS or bin/../share/lammps/potentials, never a path into this tree)
+file(GLOB _squeeze_potentials ${PROJECT_SOURCE_DIR}/potentials/*.sqz)
+install(FILES ${_squeeze_potentials} DESTINATION ${CMAKE_INSTALL_DATADIR}/lammps/potentials)
 set_target_properties(lmp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(EXISTS ${PROJECT_SOURCE_DIR}/unittest/CMakeLists.txt)

@@ -22,13 +22,12 @@
 #include "update.h"
 #include "utils.h"
 
+#include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
-
-#ifndef SQUEEZE_POTENTIALS_DIR
-#define SQUEEZE_POTENTIALS_DIR ""
-#endif
+#include <unistd.h>
 
 using namespace LAMMPS_NS;
 using squeeze::FilmMode;
@@ -43,7 +42,9 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
     maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
-    check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0)
+    check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
+    outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0), outside_warned(false),
+    announce(true)
 {
   nextra = 2;    // compute pair: tau_min, dt / tau_min
   pvector = new double[nextra];
@@ -60,6 +61,12 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
 
 PairSqueezePowerlaw::~PairSqueezePowerlaw()
 {
+  // the summary at the end of the simulation (the pair style outlives its runs)
+  if (!copymode && outside_all > 0.0 && comm->me == 0)
+    utils::logmesg(lmp,
+                   "pair squeeze/powerlaw: in all runs {:.0f} pair evaluations of form {} fell outside "
+                   "its c range [{}, {}] (c seen from {:.4g} to {:.4g}); f was continued there\n",
+                   outside_all, squeeze::form_name(kind), file.c_min, file.c_max, outside_cmin, outside_cmax);
   delete[] pvector;
   if (!copymode && modify->find_fix("SQUEEZE_STABLE") >= 0) modify->delete_fix("SQUEEZE_STABLE");
   if (allocated) {
@@ -136,6 +143,14 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
 #undef SQUEEZE_DISPATCH
 #undef SQUEEZE_DISPATCH_FLAGS
 #undef SQUEEZE_DISPATCH_MODE
+
+  if (kind == FormKind::A5 || kind == FormKind::A4 || kind == FormKind::B3) {
+    double count = 0.0, cmin = INFINITY, cmax = 0.0;
+    if (kind == FormKind::A5) count_outside_range<FormKind::A5>(count, cmin, cmax);
+    if (kind == FormKind::A4) count_outside_range<FormKind::A4>(count, cmin, cmax);
+    if (kind == FormKind::B3) count_outside_range<FormKind::B3>(count, cmin, cmax);
+    tally_outside_range(count, cmin, cmax);
+  }
 
   if (stable && force->newton_pair) {
     comm_data = CommData::LUBRICATION;
@@ -438,6 +453,96 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
   return all;
 }
 
+/* ----------------------------------------------------------------------
+   paper forms outside their c range: counted by a second pass over the pairs, paid only by
+   decks that chose a paper form (comparisons), so the force loop stays as it is
+------------------------------------------------------------------------- */
+
+template <FormKind KIND> void PairSqueezePowerlaw::count_outside_range(double &count, double &cmin, double &cmax)
+{
+  const double *const *const x = atom->x;
+  const double *const *const v = atom->v;
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const int stride = atom_ntypes + 1;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *const jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      double dvdx = 0.0, rsq = 0.0;
+      for (int d = 0; d < 3; d++) {
+        const double del = x[i][d] - x[j][d];
+        rsq += del * del;
+        dvdx += (v[i][d] - v[j][d]) * del;
+      }
+      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
+      const double reach = radius[i] + radius[j] + p.gapcut;
+      if (rsq > reach * reach) continue;
+      squeeze::PairGeometry geo;
+      squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo);
+      if (geo.c == 0.0 || (geo.c >= p.form.c_lo && geo.c <= p.form.c_hi)) continue;
+      count += 1.0;
+      cmin = std::fmin(cmin, geo.c);
+      cmax = std::fmax(cmax, geo.c);
+    }
+  }
+}
+
+// Sums over ranks; one warning per run, at the first step that has such evaluations.
+void PairSqueezePowerlaw::tally_outside_range(double count, double cmin, double cmax)
+{
+  double all[3] = {count, cmin, cmax}, sum = 0.0, lo = INFINITY, hi = 0.0;
+  MPI_Allreduce(&all[0], &sum, 1, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&all[1], &lo, 1, MPI_DOUBLE, MPI_MIN, world);
+  MPI_Allreduce(&all[2], &hi, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (sum == 0.0) return;
+  outside_run += sum;
+  outside_all += sum;
+  outside_cmin = std::fmin(outside_cmin, lo);
+  outside_cmax = std::fmax(outside_cmax, hi);
+  if (!outside_warned && comm->me == 0)
+    error->warning(FLERR,
+                   "pair squeeze/powerlaw: step {}: {:.0f} pair evaluations of form {} outside its c range "
+                   "[{}, {}] of file {} (c from {:.4g} to {:.4g}); there f is continued from the range's end "
+                   "with the exact law's exponents (positive, F monotone in the gap), not fitted; form OCTAVE "
+                   "(the default) is accurate for all c",
+                   update->ntimestep, sum, squeeze::form_name(kind), file.c_min, file.c_max, coeff_path, lo, hi);
+  outside_warned = true;
+}
+
+// Which coefficients a run uses: path, DATE line, form, the n of each type pair. Logged at the
+// first init after pair_style / pair_coeff, so that a file found elsewhere is not used silently.
+void PairSqueezePowerlaw::announce_coefficients()
+{
+  if (comm->me != 0) return;
+  std::string ns;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (!setflag[i][j]) continue;
+      const std::string one = fmt::format("{:.10g}", params[i * (atom_ntypes + 1) + j].form.n);
+      if ((" " + ns + " ").find(" " + one + " ") == std::string::npos) ns += (ns.empty() ? "" : " ") + one;
+    }
+  if (kind == FormKind::EXACT) {
+    utils::logmesg(lmp, "pair squeeze/powerlaw: form exact (reference quadrature, no coefficient file), n = {}\n", ns);
+    return;
+  }
+  std::string date = "no DATE line";
+  for (const auto &h : file.header) {
+    const auto at = h.find("DATE:");
+    if (at == std::string::npos) continue;
+    date = h.substr(at);
+    const auto end = date.find(" UNITS:");
+    if (end != std::string::npos) date.erase(end);
+    break;
+  }
+  std::string range;
+  if (kind != FormKind::OCTAVE)
+    range = fmt::format(" (fitted on c in [{}, {}], continued outside)", file.c_min, file.c_max);
+  utils::logmesg(lmp, "pair squeeze/powerlaw: coefficients from {} ({}), form {}{}, n = {}\n", coeff_path, date,
+                 squeeze::form_name(kind), range, ns);
+}
+
 // A log line at set-up and whenever tau_min moved by more than a factor of 2 since the last one;
 // one warning per run when the time step is above tau_min in the plain mode.
 void PairSqueezePowerlaw::report_stiffness()
@@ -525,6 +630,7 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
     iarg += 2;
   }
   read_coefficients();
+  announce = true;
 }
 
 // Resolves and reads the coefficient file on every rank (files are small).
@@ -545,16 +651,27 @@ void PairSqueezePowerlaw::read_coefficients()
                  "(made by: squeeze-fit fit --form {} --n N -o FILE)",
                  squeeze::form_name(kind), squeeze::form_name(kind));
   }
+  // as LAMMPS finds potentials: the working directory, then $LAMMPS_POTENTIALS; then the data
+  // directory of an installed LAMMPS, bin/../share/lammps/potentials (CMake installs ours there)
   std::string path = utils::get_potential_file_path(name);
-  if (path.empty()) {
-    const std::string shipped = std::string(SQUEEZE_POTENTIALS_DIR) + "/" + name;
-    if (std::string(SQUEEZE_POTENTIALS_DIR).size() && std::ifstream(shipped).good()) path = shipped;
+  std::string installed;
+  char exe[PATH_MAX];
+  const ssize_t len = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (len > 0) {
+    exe[len] = '\0';
+    installed = utils::path_dirname(utils::path_dirname(exe)) + "/share/lammps/potentials";
   }
+  if (path.empty() && !installed.empty() && std::ifstream(installed + "/" + name).good())
+    path = installed + "/" + name;
   if (path.empty())
     error->all(FLERR,
-               "pair_style squeeze/powerlaw: coefficient file {} not found (looked in the working "
-               "directory, in $LAMMPS_POTENTIALS and in {})",
-               name, SQUEEZE_POTENTIALS_DIR);
+               "pair_style squeeze/powerlaw: coefficient file {} not found: looked in the working "
+               "directory, in $LAMMPS_POTENTIALS ({}) and in {}; set LAMMPS_POTENTIALS to the "
+               "potentials folder of squeeze-powerlaw or install it (cmake --install)",
+               name, getenv("LAMMPS_POTENTIALS") ? getenv("LAMMPS_POTENTIALS") : "not set",
+               installed.empty() ? "bin/../share/lammps/potentials" : installed);
+  char resolved[PATH_MAX];
+  if (realpath(path.c_str(), resolved)) path = resolved;
   std::string failure;
   try {
     file = squeeze::read_coeff_file(path);
@@ -573,19 +690,20 @@ void PairSqueezePowerlaw::read_coefficients()
 const squeeze::FilmForm &PairSqueezePowerlaw::film_form_for(double n)
 {
   for (const auto &s : stores)
-    if (std::fabs(s->form.n - n) <= squeeze::N_MATCH_TOLERANCE) return s->form;
+    if (squeeze::n_matches(n, s->form.n)) return s->form;
   const squeeze::CoeffEntry *entry = nullptr;
   if (kind != FormKind::EXACT) {
     entry = file.find(n);
     if (!entry)
       error->all(FLERR,
                  "pair_coeff squeeze/powerlaw: flow index n = {} is not in coefficient file {} "
-                 "(nearest n: {}); add it with: {}",
-                 n, coeff_path, file.nearest_n(n), squeeze::fit_command_hint(n, kind));
+                 "(nearest n: {}; n matches within 1e-9 relative); add it with: {}",
+                 n, coeff_path, file.nearest_n(n), squeeze::fit_command_hint(n, kind, coeff_path));
   }
   std::string failure;
   try {
-    stores.emplace_back(new squeeze::FilmFormStore(entry ? squeeze::make_film_form(kind, *entry)
+    // paper forms: used as fitted on the file's c range, continued outside it
+    stores.emplace_back(new squeeze::FilmFormStore(entry ? squeeze::make_film_form(file, *entry)
                                                          : squeeze::make_exact_form(n)));
   } catch (std::exception &e) {
     failure = e.what();
@@ -661,6 +779,7 @@ void PairSqueezePowerlaw::coeff(int narg, char **arg)
   }
 
   film_form_for(n_one);    // n must be in the file: fail here, at the command that names it
+  announce = true;
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -703,6 +822,8 @@ void PairSqueezePowerlaw::init_style()
 
   // a new run: report the stiffness at its set-up, warn again if needed
   diagnose_next = true;
+  outside_run = 0.0;
+  outside_warned = false;
   dt_warned = false;
   tau_reported = 0.0;
 
@@ -734,7 +855,9 @@ double PairSqueezePowerlaw::init_one(int i, int j)
 
   squeeze::PairParams p;
   p.n = nflow[i][j];
-  p.prefactor = squeeze::force_prefactor(K[i][j], p.n);
+  // K in the unit style's viscosity unit x time^(n-1): K V^n L^(2-n) is then viscosity x
+  // velocity x length, which vxmu2f turns into force as for pair lubricate (1 for lj, si, cgs)
+  p.prefactor = squeeze::force_prefactor(K[i][j], p.n) * force->vxmu2f;
   p.gapcut = gapcut[i][j];
   p.smin = smin_in[i][j] >= 0.0 ? smin_in[i][j] : SMIN_DEFAULT_FRACTION * gapcut[i][j];
   // vreg: as given, or auto (the default for n < 1: see squeeze::pair_force), or 0 (n >= 1)
@@ -759,6 +882,11 @@ double PairSqueezePowerlaw::init_one(int i, int j)
   K[j][i] = K[i][j];
   nflow[j][i] = nflow[i][j];
   gapcut[j][i] = gapcut[i][j];
+  // Pair::init() ends with the pair (ntypes, ntypes): all params are set
+  if (announce && i == atom_ntypes && j == atom_ntypes) {
+    announce_coefficients();
+    announce = false;
+  }
   return maxrad[i] + maxrad[j] + gapcut[i][j];
 }
 
@@ -796,6 +924,11 @@ void *PairSqueezePowerlaw::extract(const char *str, int &dim)
   if (strcmp(str, "n") == 0) return (void *) nflow;
   dim = 0;
   if (strcmp(str, "tau_min") == 0) return (void *) &tau_min;
+  // paper forms: pair evaluations outside the file's c range, this run and in all
+  if (strcmp(str, "outside_run") == 0) return (void *) &outside_run;
+  if (strcmp(str, "outside_all") == 0) return (void *) &outside_all;
+  if (strcmp(str, "outside_cmin") == 0) return (void *) &outside_cmin;
+  if (strcmp(str, "outside_cmax") == 0) return (void *) &outside_cmax;
   return nullptr;
 }
 

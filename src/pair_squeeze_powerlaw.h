@@ -104,6 +104,17 @@ class PairSqueezePowerlaw : public Pair {
   template <squeeze::FormKind KIND> double smallest_relaxation_time();
   void report_stiffness();
 
+  // paper forms (A4, A5, B3) outside the file's c range, where f is continued
+  // (squeeze::paper_form_continued): pair evaluations counted per run and in all, with the
+  // smallest and largest c seen outside; a warning once per run, a summary at the end
+  double outside_run, outside_all;    // counts (global over ranks)
+  double outside_cmin, outside_cmax;  // in all runs; +inf / 0 while none
+  bool outside_warned;
+  bool announce;    // log the coefficient file and n values at the next init
+  template <squeeze::FormKind KIND> void count_outside_range(double &count, double &cmin, double &cmax);
+  void tally_outside_range(double count, double cmin, double cmax);
+  void announce_coefficients();
+
  public:
   void apply_stable_correction();
   int pack_forward_comm(int, int *, double *, int, int *) override;

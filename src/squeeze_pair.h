@@ -71,6 +71,7 @@ struct PairGeometry {
   double vn = 0.0;       // approach speed, > 0 when the gap closes
   double gap = 0.0;      // surface gap r - R1 - R2 (negative on overlap)
   double floor = 0.0;    // gaps are evaluated at no less than this: max(smin, SMIN_FLOOR R)
+  double c = 0.0;        // film parameter f was evaluated at (0: not evaluated, V = 0)
 };
 
 // Signed force magnitude (> 0 repulsive: on approach) for a pair already known to be inside
@@ -90,13 +91,15 @@ SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, d
   const double R = effective_radius(radi, radj);    // shares radi + radj with rsum
   geo.gap = r - rsum;
   geo.floor = p.smin > SMIN_FLOOR * R ? p.smin : SMIN_FLOOR * R;
+  geo.c = 0.0;
   if (geo.vn == 0.0) return 0.0;
   const double s0 = geo.gap > geo.floor ? geo.gap : geo.floor;
   const double B = p.film_abs + p.film_rel * R;
   // c = film_parameter(B, R, s0); 1/s0 is shared with geometric_factor() (the same expression, so
   // the compiler computes it once): four divisions per pair in all
   const double inv_s0 = 1.0 / s0;
-  const double f = pair_film_integral<KIND>(p.form, (B * inv_s0) * (B / R));
+  geo.c = (B * inv_s0) * (B / R);
+  const double f = pair_film_integral<KIND>(p.form, geo.c);
   const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
   double F = squeeze_force<P>(p.prefactor, f, speed, p.vreg, p.n, B, s0);
   if (p.vreg_auto && stop_rate > 0.0 && F > stop_rate * speed) F = stop_rate * speed;

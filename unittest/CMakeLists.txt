@@ -67,3 +67,11 @@ target_include_directories(squeeze-stability-report PRIVATE ${SQUEEZE_LAMMPS_DIR
                                                             ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(squeeze-stability-report PRIVATE lammps MPI::MPI_CXX)
 target_compile_definitions(squeeze-stability-report PRIVATE SQUEEZE_POTENTIALS_DIR="${PROJECT_SOURCE_DIR}/potentials")
+
+# ---- unit styles against pair lubricate and SI, paper forms outside their range, log, n lookup,
+# potentials lookup (issue 11)
+add_executable(test_squeeze_units test_squeeze_units.cpp)
+target_include_directories(test_squeeze_units PRIVATE ${SQUEEZE_LAMMPS_DIR}/src ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_squeeze_units PRIVATE lammps GTest::gtest GTest::gmock MPI::MPI_CXX)
+add_test(NAME SqueezeUnits COMMAND test_squeeze_units WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(SqueezeUnits PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${PROJECT_SOURCE_DIR}/potentials")

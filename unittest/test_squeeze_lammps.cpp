@@ -367,12 +367,16 @@ TEST(Errors, PairStyleAndFile)
               HasSubstr("pair_style squeeze/powerlaw: unknown keyword smooth"));
   EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw form C7"}), HasSubstr("unknown form 'C7'"));
   EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw coeffs " + file + " form OCTAVE"}),
-              HasSubstr("form OCTAVE requested, but coefficient file " + file + " holds form A5"));
+              HasSubstr("form OCTAVE requested, but coefficient file /"));    // resolved path
+  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw coeffs " + file + " form OCTAVE"}),
+              HasSubstr(file + " holds form A5"));
   const auto msg =
       error_of(SPHERES, {"pair_style squeeze/powerlaw coeffs " + file, "pair_coeff * * 1.0 0.7 0.3"});
-  EXPECT_THAT(msg, HasSubstr("flow index n = 0.7 is not in coefficient file " + file));
-  EXPECT_THAT(msg, HasSubstr("0.5 and 1"));
-  EXPECT_THAT(msg, HasSubstr("squeeze-fit fit --form A5 --n 0.7"));
+  EXPECT_THAT(msg, HasSubstr("flow index n = 0.7 is not in coefficient file /"));
+  EXPECT_THAT(msg, HasSubstr(file + " (nearest n: 0.5 and 1;"));
+  // an existing file: merge into it (fit -o would replace it)
+  EXPECT_THAT(msg, HasSubstr("squeeze-fit add /"));
+  EXPECT_THAT(msg, HasSubstr(file + " --n 0.7"));
   // a file that is not a coefficient file names file and line
   {
     std::ofstream bad("squeeze-test-bad.sqz");

@@ -238,6 +238,14 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(
     case FormKind::EXACT: error->all(FLERR, "pair_style squeeze/powerlaw/kk: form exact is host-only"); break;
   }
 
+  if (form_kind() == FormKind::A5 || form_kind() == FormKind::A4 || form_kind() == FormKind::B3) {
+    double count = 0.0, cmin = INFINITY, cmax = 0.0;
+    if (form_kind() == FormKind::A5) count_outside_range_kk<FormKind::A5>(count, cmin, cmax);
+    if (form_kind() == FormKind::A4) count_outside_range_kk<FormKind::A4>(count, cmin, cmax);
+    if (form_kind() == FormKind::B3) count_outside_range_kk<FormKind::B3>(count, cmin, cmax);
+    tally_outside_range(count, cmin, cmax);
+  }
+
   if (vflag_global)
     for (int k = 0; k < 6; k++) virial[k] += ev.v[k];
   if (vflag_atom) {
@@ -308,6 +316,70 @@ double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
   double all = tau;
   MPI_Allreduce(&tau, &all, 1, MPI_DOUBLE, MPI_MIN, world);
   return all;
+}
+
+// count, smallest and largest c of the pair evaluations outside [c_lo, c_hi]; three reductions
+// (Sum, Min, Max) over one device function, paid only by decks with a paper form
+template <class DeviceType>
+template <FormKind KIND>
+void PairSqueezePowerlawKokkos<DeviceType>::count_outside_range_kk(double &count, double &cmin, double &cmax)
+{
+  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
+  const auto d_neighbors = k_list->d_neighbors;
+  const auto d_ilist = k_list->d_ilist;
+  const auto d_numneigh = k_list->d_numneigh;
+  const auto xx = x;
+  const auto vv = v;
+  const auto rad = radius;
+  const auto tt = type;
+  const auto par = k_params.template view<DeviceType>();
+  // c of pair (ii, jj) where it is outside the range, else 0
+  const auto outside_c = KOKKOS_LAMBDA(const int i, const int jj)->double
+  {
+    const int j = d_neighbors(i, jj) & NEIGHMASK;
+    double rsq = 0.0, dvdx = 0.0;
+    for (int d = 0; d < 3; d++) {
+      const double del = xx(i, d) - xx(j, d);
+      rsq += del * del;
+      dvdx += (vv(i, d) - vv(j, d)) * del;
+    }
+    const squeeze::PairParams &p = par(tt[i], tt[j]);
+    const double reach = rad[i] + rad[j] + p.gapcut;
+    if (rsq > reach * reach) return 0.0;
+    squeeze::PairGeometry geo;
+    squeeze::pair_force<KIND>(p, sqrt(rsq), rad[i], rad[j], dvdx, geo);
+    return (geo.c < p.form.c_lo || geo.c > p.form.c_hi) ? geo.c : 0.0;
+  };
+  const Kokkos::RangePolicy<DeviceType> range(0, list->inum);
+  Kokkos::parallel_reduce(
+      range,
+      KOKKOS_LAMBDA(const int ii, double &sum) {
+        const int i = d_ilist[ii];
+        for (int jj = 0; jj < d_numneigh[i]; jj++)
+          if (outside_c(i, jj) > 0.0) sum += 1.0;
+      },
+      count);
+  if (count == 0.0) return;
+  Kokkos::parallel_reduce(
+      range,
+      KOKKOS_LAMBDA(const int ii, double &lmin) {
+        const int i = d_ilist[ii];
+        for (int jj = 0; jj < d_numneigh[i]; jj++) {
+          const double c = outside_c(i, jj);
+          if (c > 0.0 && c < lmin) lmin = c;
+        }
+      },
+      Kokkos::Min<double>(cmin));
+  Kokkos::parallel_reduce(
+      range,
+      KOKKOS_LAMBDA(const int ii, double &lmax) {
+        const int i = d_ilist[ii];
+        for (int jj = 0; jj < d_numneigh[i]; jj++) {
+          const double c = outside_c(i, jj);
+          if (c > lmax) lmax = c;
+        }
+      },
+      Kokkos::Max<double>(cmax));
 }
 
 template <class DeviceType>
