@@ -75,3 +75,12 @@ target_include_directories(test_squeeze_units PRIVATE ${SQUEEZE_LAMMPS_DIR}/src 
 target_link_libraries(test_squeeze_units PRIVATE lammps GTest::gtest GTest::gmock MPI::MPI_CXX)
 add_test(NAME SqueezeUnits COMMAND test_squeeze_units WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(SqueezeUnits PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${PROJECT_SOURCE_DIR}/potentials")
+
+# the command lines of README and the doc page, as written; the main example
+add_test(NAME SqueezeDocCommands
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/doc_commands.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_BINARY_DIR}/doc-commands)
+set_tests_properties(SqueezeDocCommands PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${PROJECT_SOURCE_DIR}/potentials")
+add_test(NAME ExampleTwoSpheres COMMAND bash ${PROJECT_SOURCE_DIR}/examples/two-spheres/run.sh $<TARGET_FILE:lmp>)
+set_tests_properties(ExampleTwoSpheres PROPERTIES ENVIRONMENT
+                     "LAMMPS_POTENTIALS=${PROJECT_SOURCE_DIR}/potentials;WORK=${CMAKE_BINARY_DIR}/examples/two-spheres")

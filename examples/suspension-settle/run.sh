@@ -133,7 +133,7 @@ fi
 if command -v gnuplot > /dev/null; then
   gnuplot <<GP
 set terminal pngcairo size 1100,480 noenhanced
-set output "$here/suspension-settle.png"
+set output "$work/suspension-settle.png"
 set multiplot layout 1,2 title "392 polydisperse spheres settling onto a floor in a power-law fluid, K = 1 (squeeze/powerlaw + granular + power-law drag)"
 set xlabel "time (LJ units)"
 set ylabel "height of the centre of mass"
@@ -144,7 +144,7 @@ set key bottom right
 plot for [n in "$ns"] "settle.n".n.".dat" u 1:7 w l lw 2 t "n = ".n
 unset multiplot
 GP
-  echo "suspension-settle: plot written to examples/suspension-settle/suspension-settle.png"
+  echo "suspension-settle: plot written to $work/suspension-settle.png (copy it to examples/suspension-settle/ to update the committed one)"
 fi
 awk -v a=$t_start -v b=$(date +%s.%N) 'BEGIN{printf "suspension-settle: run time %.1f s\n", b - a}'
 [ $status -eq 0 ] && echo "suspension-settle: all checks passed" || echo "suspension-settle: CHECKS FAILED"

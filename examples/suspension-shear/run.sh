@@ -27,12 +27,12 @@ awk '{ if ($1 != cur) { if (cur != "") print_slope(); cur = $1; k = 0 } x[k] = l
 if command -v gnuplot > /dev/null; then
   gnuplot <<GP
 set terminal pngcairo size 800,560 noenhanced
-set output "$here/suspension-shear.png"
+set output "$work/suspension-shear.png"
 set logscale xy
 set xlabel "shear rate (LJ units)"
 set ylabel "relative viscosity 1 + sigma_xy / (K rate^n)"
 set title "polydisperse suspension, phi ~ 0.4, squeeze/powerlaw + granular"
 plot for [n in "0.5 1 1.5"] "results.dat" u 2:((abs(\$1-(n+0)) < 1e-9) ? \$5 : 1/0) w lp pt 7 t "n = ".n
 GP
-  echo "suspension-shear: plot written to examples/suspension-shear/suspension-shear.png"
+  echo "suspension-shear: plot written to $work/suspension-shear.png (copy it to examples/suspension-shear/ to update the committed one)"
 fi

@@ -23,7 +23,7 @@ done
 if command -v gnuplot > /dev/null; then
   gnuplot <<GP
 set terminal pngcairo size 900,600 noenhanced
-set output "$here/two-spheres.png"
+set output "$work/two-spheres.png"
 set logscale xy
 set format y "%.0e"
 set xlabel "surface gap s0 / R"
@@ -34,7 +34,7 @@ plot for [n in "0.3 0.5 1 1.5 2"] "table.n".n.".dat" u 1:6 w p pt 7 ps 0.8 t "LA
      for [n in "0.3 0.5 1 1.5 2"] "table.n".n.".dat" u 1:7 w l lc rgb "gray" notitle, \
      "table.n1.dat" u 1:8 w l dt 2 lw 2 t "Reynolds (3/2) pi mu R^2 V / s0"
 GP
-  echo "two-spheres: plot written to examples/two-spheres/two-spheres.png"
+  echo "two-spheres: plot written to $work/two-spheres.png (copy it to examples/two-spheres/ to update the committed one)"
 fi
 [ $status -eq 0 ] && echo "two-spheres: all checks passed" || echo "two-spheres: CHECKS FAILED"
 exit $status
