@@ -43,8 +43,8 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
     maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
     check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
-    outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0), outside_warned(false),
-    announce(true)
+    outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0),
+    outside_warned(false), announce(true)
 {
   nextra = 2;    // compute pair: tau_min, dt / tau_min
   pvector = new double[nextra];
@@ -64,9 +64,10 @@ PairSqueezePowerlaw::~PairSqueezePowerlaw()
   // the summary at the end of the simulation (the pair style outlives its runs)
   if (!copymode && outside_all > 0.0 && comm->me == 0)
     utils::logmesg(lmp,
-                   "pair squeeze/powerlaw: in all runs {:.0f} pair evaluations of form {} fell outside "
-                   "its c range [{}, {}] (c seen from {:.4g} to {:.4g}); f was continued there\n",
-                   outside_all, squeeze::form_name(kind), file.c_min, file.c_max, outside_cmin, outside_cmax);
+                   "pair squeeze/powerlaw: in all runs {:.0f} pair evaluations of form {} fell "
+                   "outside its c range [{}, {}] (c seen from {:.4g} to {:.4g}); f was continued there\n",
+                   outside_all, squeeze::form_name(kind), file.c_min, file.c_max, outside_cmin,
+                   outside_cmax);
   delete[] pvector;
   if (!copymode && modify->find_fix("SQUEEZE_STABLE") >= 0) modify->delete_fix("SQUEEZE_STABLE");
   if (allocated) {
@@ -458,7 +459,8 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
    decks that chose a paper form (comparisons), so the force loop stays as it is
 ------------------------------------------------------------------------- */
 
-template <FormKind KIND> void PairSqueezePowerlaw::count_outside_range(double &count, double &cmin, double &cmax)
+template <FormKind KIND>
+void PairSqueezePowerlaw::count_outside_range(double &count, double &cmin, double &cmax)
 {
   const double *const *const x = atom->x;
   const double *const *const v = atom->v;
@@ -503,11 +505,12 @@ void PairSqueezePowerlaw::tally_outside_range(double count, double cmin, double 
   outside_cmax = std::fmax(outside_cmax, hi);
   if (!outside_warned && comm->me == 0)
     error->warning(FLERR,
-                   "pair squeeze/powerlaw: step {}: {:.0f} pair evaluations of form {} outside its c range "
-                   "[{}, {}] of file {} (c from {:.4g} to {:.4g}); there f is continued from the range's end "
-                   "with the exact law's exponents (positive, F monotone in the gap), not fitted; form OCTAVE "
-                   "(the default) is accurate for all c",
-                   update->ntimestep, sum, squeeze::form_name(kind), file.c_min, file.c_max, coeff_path, lo, hi);
+                   "pair squeeze/powerlaw: step {}: {:.0f} pair evaluations of form {} outside its "
+                   "c range [{}, {}] of file {} (c from {:.4g} to {:.4g}); there f is continued from "
+                   "the range's end with the exact law's exponents (positive, F monotone in the "
+                   "gap), not fitted; form OCTAVE (the default) is accurate for all c",
+                   update->ntimestep, sum, squeeze::form_name(kind), file.c_min, file.c_max,
+                   coeff_path, lo, hi);
   outside_warned = true;
 }
 
@@ -521,10 +524,14 @@ void PairSqueezePowerlaw::announce_coefficients()
     for (int j = i; j <= atom->ntypes; j++) {
       if (!setflag[i][j]) continue;
       const std::string one = fmt::format("{:.10g}", params[i * (atom_ntypes + 1) + j].form.n);
-      if ((" " + ns + " ").find(" " + one + " ") == std::string::npos) ns += (ns.empty() ? "" : " ") + one;
+      if ((" " + ns + " ").find(" " + one + " ") == std::string::npos)
+        ns += (ns.empty() ? "" : " ") + one;
     }
   if (kind == FormKind::EXACT) {
-    utils::logmesg(lmp, "pair squeeze/powerlaw: form exact (reference quadrature, no coefficient file), n = {}\n", ns);
+    utils::logmesg(lmp,
+                   "pair squeeze/powerlaw: form exact (reference quadrature, no coefficient "
+                   "file), n = {}\n",
+                   ns);
     return;
   }
   std::string date = "no DATE line";
@@ -539,8 +546,8 @@ void PairSqueezePowerlaw::announce_coefficients()
   std::string range;
   if (kind != FormKind::OCTAVE)
     range = fmt::format(" (fitted on c in [{}, {}], continued outside)", file.c_min, file.c_max);
-  utils::logmesg(lmp, "pair squeeze/powerlaw: coefficients from {} ({}), form {}{}, n = {}\n", coeff_path, date,
-                 squeeze::form_name(kind), range, ns);
+  utils::logmesg(lmp, "pair squeeze/powerlaw: coefficients from {} ({}), form {}{}, n = {}\n",
+                 coeff_path, date, squeeze::form_name(kind), range, ns);
 }
 
 // A log line at set-up and whenever tau_min moved by more than a factor of 2 since the last one;

@@ -111,7 +111,8 @@ class PairSqueezePowerlaw : public Pair {
   double outside_cmin, outside_cmax;  // in all runs; +inf / 0 while none
   bool outside_warned;
   bool announce;    // log the coefficient file and n values at the next init
-  template <squeeze::FormKind KIND> void count_outside_range(double &count, double &cmin, double &cmax);
+  template <squeeze::FormKind KIND>
+  void count_outside_range(double &count, double &cmin, double &cmax);
   void tally_outside_range(double count, double cmin, double cmax);
   void announce_coefficients();
 

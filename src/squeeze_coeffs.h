@@ -135,7 +135,8 @@ inline std::string fit_command_hint(double n, FormKind kind, const std::string &
 {
   char buf[320];
   if (!existing.empty())
-    std::snprintf(buf, sizeof buf, "squeeze-fit add %s --n %.10g (into a copy of the file, if it is not yours)",
+    std::snprintf(buf, sizeof buf,
+                  "squeeze-fit add %s --n %.10g (into a copy of the file, if it is not yours)",
                   existing.c_str(), n);
   else
     std::snprintf(buf, sizeof buf, "squeeze-fit fit --form %s --n %.10g -o FILE", form_name(kind), n);

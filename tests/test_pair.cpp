@@ -24,26 +24,25 @@ struct Case {
 // Eq. (1) of Huang & Xu (2002) for two spheres at centre distance r: everything typed from the
 // paper, with std::pow and f by the reference quadrature. Returns the force on sphere i along
 // the unit vector from j to i (> 0 pushes i away from j).
-double eq1_force_on_i(const Case &k, double vreg = 0.0)
-{
+double eq1_force_on_i(const Case &k, double vreg = 0.0) {
   const double R = 1.0 / (1.0 / (2.0 * k.R1) + 1.0 / (2.0 * k.R2));
   const double s = k.r - k.R1 - k.R2;
   double s0 = s;
   if (s0 < k.smin) s0 = k.smin;
   if (s0 < 1e-9 * R) s0 = 1e-9 * R;
-  const double B = k.mode == FilmMode::IMMERSED ? R : (k.mode == FilmMode::RADIUS ? k.film : k.film * R);
+  const double B =
+      k.mode == FilmMode::IMMERSED ? R : (k.mode == FilmMode::RADIUS ? k.film : k.film * R);
   const double c = B * B / (R * s0);
   const double V = -k.vrel;    // approach speed
   const double speed = std::fabs(V);
   const double law = speed < vreg ? speed * std::pow(vreg, k.n - 1.0) : std::pow(speed, k.n);
   const double pre = k.n == 0.0 ? 1.0 : std::pow((2.0 * k.n + 1.0) / k.n, k.n);
-  const double F = 2.0 * MY_PI * k.K * pre * law * std::pow(B, k.n + 3.0) / std::pow(s0, 2.0 * k.n + 1.0) *
-      film_integral_reference(k.n, c);
+  const double F = 2.0 * MY_PI * k.K * pre * law * std::pow(B, k.n + 3.0) /
+                   std::pow(s0, 2.0 * k.n + 1.0) * film_integral_reference(k.n, c);
   return V > 0 ? F : -F;
 }
 
-PairParams params_for(const Case &k, const FilmForm &form, double vreg = 0.0)
-{
+PairParams params_for(const Case &k, const FilmForm &form, double vreg = 0.0) {
   PairParams p;
   p.n = k.n;
   p.prefactor = force_prefactor(k.K, k.n);
@@ -57,8 +56,7 @@ PairParams params_for(const Case &k, const FilmForm &form, double vreg = 0.0)
 }
 
 // force on i along del / r, from pair_fpair along a line of centres that is not an axis
-double pair_force_on_i(const Case &k, const PairParams &p, double tangential = 0.7)
-{
+double pair_force_on_i(const Case &k, const PairParams &p, double tangential = 0.7) {
   const double dir[3] = {0.48, -0.6, 0.64};    // unit vector
   double del[3], dv[3];
   for (int d = 0; d < 3; ++d) {
@@ -79,8 +77,7 @@ double pair_force_on_i(const Case &k, const PairParams &p, double tangential = 0
 
 }    // namespace
 
-TEST(Pair, MatchesEquationOneTypedOut)
-{
+TEST(Pair, MatchesEquationOneTypedOut) {
   const FilmForm exact = make_exact_form(0.0).form;
   const Case cases[] = {
       // unequal radii, immersed film, approaching and separating
@@ -107,15 +104,15 @@ TEST(Pair, MatchesEquationOneTypedOut)
     const PairParams p = params_for(k, form);
     const double want = eq1_force_on_i(k);
     const double got = pair_force_on_i(k, p);
-    EXPECT_LE(rel_err(got, want), 1e-13) << "R1=" << k.R1 << " R2=" << k.R2 << " r=" << k.r << " n=" << k.n
-                                         << " vrel=" << k.vrel << " got " << got << " want " << want;
+    EXPECT_LE(rel_err(got, want), 1e-13)
+        << "R1=" << k.R1 << " R2=" << k.R2 << " r=" << k.r << " n=" << k.n << " vrel=" << k.vrel
+        << " got " << got << " want " << want;
     // repulsive on approach, attractive on separation
     EXPECT_EQ(got > 0, k.vrel < 0);
   }
 }
 
-TEST(Pair, LowSpeedLawAndRestAndSymmetry)
-{
+TEST(Pair, LowSpeedLawAndRestAndSymmetry) {
   const FilmForm exact = make_exact_form(0.5).form;
   Case k{1.0, 2.0, 3.02, 0.5, 1.0, 0.0, -1e-4, FilmMode::IMMERSED, 0.0};
   const PairParams p = params_for(k, exact, 1e-2);
@@ -131,8 +128,7 @@ TEST(Pair, LowSpeedLawAndRestAndSymmetry)
   EXPECT_EQ(fij, fji);
 }
 
-TEST(Pair, OctaveKernelAgreesWithTheTypedOutForce)
-{
+TEST(Pair, OctaveKernelAgreesWithTheTypedOutForce) {
   // the kernel path the styles run (OCTAVE table), at gaps from c = 15 to 1e9
   for (double n : {0.25, 1.0, 1.7}) {
     const auto store = squeeze_test::octave_form(n);
@@ -145,15 +141,16 @@ TEST(Pair, OctaveKernelAgreesWithTheTypedOutForce)
   }
 }
 
-TEST(Pair, DampingCoefficientAtRestForEveryN)
-{
+TEST(Pair, DampingCoefficientAtRestForEveryN) {
   // dF/dV at V = 0 against the slope of F = A V^n (linear below vreg) from one side
   const double A = 2.5;
   for (int k = 0; k <= 60; ++k) {
     const double n = 0.05 * k;
     for (double vreg : {0.0, 1e-2}) {
       const double got = damping_coefficient(0.0, 0.0, n, vreg, A);
-      auto force = [&](double V) { return V < vreg ? A * V * std::pow(vreg, n - 1.0) : A * std::pow(V, n); };
+      auto force = [&](double V) {
+        return V < vreg ? A * V * std::pow(vreg, n - 1.0) : A * std::pow(V, n);
+      };
       if (vreg > 0.0) {
         const double h = 1e-9;
         EXPECT_LE(rel_err(got, force(h) / h), 1e-12) << "n=" << n << " vreg=" << vreg;
@@ -162,8 +159,12 @@ TEST(Pair, DampingCoefficientAtRestForEveryN)
       } else {
         // the difference quotient converges like h^(n-1): compare at two h
         const double slope = force(1e-12) / 1e-12;
-        if (n == 1.0) EXPECT_DOUBLE_EQ(got, A) << "finite at n = 1";
-        else EXPECT_LE(std::fabs(got - slope), std::fmax(1e-12 * A, 2.0 * A * std::pow(1e-12, n - 1.0))) << "n=" << n;
+        if (n == 1.0)
+          EXPECT_DOUBLE_EQ(got, A) << "finite at n = 1";
+        else
+          EXPECT_LE(std::fabs(got - slope),
+                    std::fmax(1e-12 * A, 2.0 * A * std::pow(1e-12, n - 1.0)))
+              << "n=" << n;
         EXPECT_TRUE(std::isfinite(got));
       }
     }

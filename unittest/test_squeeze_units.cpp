@@ -43,26 +43,24 @@ namespace {
 constexpr double MY_PI = 3.14159265358979323846;
 
 class Lammps {
- public:
-  explicit Lammps(const std::string &log = "none")
-  {
-    std::vector<std::string> a = {"test", "-log", log, "-echo", "none", "-screen", "none", "-nocite"};
+public:
+  explicit Lammps(const std::string &log = "none") {
+    std::vector<std::string> a = {"test", "-log",    log,    "-echo",
+                                  "none", "-screen", "none", "-nocite"};
     std::vector<char *> args;
     for (auto &s : a) args.push_back(&s[0]);
     lmp = new LAMMPS(static_cast<int>(args.size()), args.data(), MPI_COMM_WORLD);
   }
   ~Lammps() { delete lmp; }
   void cmd(const std::string &line) { lmp->input->one(line.c_str()); }
-  void cmds(const std::vector<std::string> &lines)
-  {
+  void cmds(const std::vector<std::string> &lines) {
     for (const auto &l : lines) cmd(l);
   }
   double fx(int id) const { return lmp->atom->f[lmp->atom->map(id)][0]; }
   LAMMPS *lmp;
 };
 
-std::string num(double x)
-{
+std::string num(double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", x);
   return buf;
@@ -74,8 +72,7 @@ struct TwoSpheres {
   double a1 = 1.0, a2 = 1.0, gap = 0.02, V = 0.3;
 };
 
-std::vector<std::string> two_spheres_deck(const std::string &units, const TwoSpheres &s)
-{
+std::vector<std::string> two_spheres_deck(const std::string &units, const TwoSpheres &s) {
   return {"units " + units,
           "atom_style sphere",
           "atom_modify map array",
@@ -98,17 +95,19 @@ struct UnitStyle {
 };
 
 const double AVOGADRO = 6.02214076e23;
-const std::vector<UnitStyle> &unit_styles()
-{
+const std::vector<UnitStyle> &unit_styles() {
   static const std::vector<UnitStyle> styles = {
       {"lj", 1.0, 1.0, 1.0, 1.0},    // reduced: the conversion is the identity
-      {"real", 1e-10, 1e-15, 4184.0 / AVOGADRO / 1e-10, 0.1},               // A, fs, kcal/mol/A, Poise
-      {"metal", 1e-10, 1e-12, 1.602176634e-19 / 1e-10, 0.1},                // A, ps, eV/A, Poise
-      {"si", 1.0, 1.0, 1.0, 1.0},                                           // m, s, N, Pa s
-      {"cgs", 1e-2, 1.0, 1e-5, 0.1},                                        // cm, s, dyne, Poise
-      {"electron", 5.29177210903e-11, 1e-15, 4.3597447222071e-18 / 5.29177210903e-11, 1.0},  // Bohr, fs, Ha/Bohr, Pa s
-      {"micro", 1e-6, 1e-6, 1e-15 * 1e-6 / 1e-12, 1e-15 / (1e-6 * 1e-6)},  // um, us, pg um/us^2, pg/(um us)
-      {"nano", 1e-9, 1e-9, 1e-21 * 1e-9 / 1e-18, 1e-21 / (1e-9 * 1e-9)},   // nm, ns, ag nm/ns^2, ag/(nm ns)
+      {"real", 1e-10, 1e-15, 4184.0 / AVOGADRO / 1e-10, 0.1},    // A, fs, kcal/mol/A, Poise
+      {"metal", 1e-10, 1e-12, 1.602176634e-19 / 1e-10, 0.1},     // A, ps, eV/A, Poise
+      {"si", 1.0, 1.0, 1.0, 1.0},                                // m, s, N, Pa s
+      {"cgs", 1e-2, 1.0, 1e-5, 0.1},                             // cm, s, dyne, Poise
+      {"electron", 5.29177210903e-11, 1e-15, 4.3597447222071e-18 / 5.29177210903e-11,
+       1.0},    // Bohr, fs, Ha/Bohr, Pa s
+      {"micro", 1e-6, 1e-6, 1e-15 * 1e-6 / 1e-12,
+       1e-15 / (1e-6 * 1e-6)},    // um, us, pg um/us^2, pg/(um us)
+      {"nano", 1e-9, 1e-9, 1e-21 * 1e-9 / 1e-18,
+       1e-21 / (1e-9 * 1e-9)},    // nm, ns, ag nm/ns^2, ag/(nm ns)
   };
   return styles;
 }
@@ -119,8 +118,7 @@ const std::vector<UnitStyle> &unit_styles()
    units
 ------------------------------------------------------------------------- */
 
-TEST(Units, NewtonianAgainstPairLubricateInEveryUnitStyle)
-{
+TEST(Units, NewtonianAgainstPairLubricateInEveryUnitStyle) {
   const TwoSpheres s;
   const double K = 0.7;
   const double c = s.a1 / s.gap;    // immersed, equal spheres: B = R = a
@@ -149,8 +147,7 @@ TEST(Units, NewtonianAgainstPairLubricateInEveryUnitStyle)
   }
 }
 
-TEST(Units, PowerLawAgainstTheFormulaInSI)
-{
+TEST(Units, PowerLawAgainstTheFormulaInSI) {
   TwoSpheres s;
   s.a1 = 1.0;
   s.a2 = 1.5;
@@ -160,8 +157,8 @@ TEST(Units, PowerLawAgainstTheFormulaInSI)
     for (const auto &u : unit_styles()) {
       Lammps l;
       l.cmds(two_spheres_deck(u.name, s));
-      l.cmds({"pair_style squeeze/powerlaw", "pair_coeff * * " + num(K) + " " + num(n) + " 0.5 film ratio 0.8 vreg 0",
-              "run 0"});
+      l.cmds({"pair_style squeeze/powerlaw",
+              "pair_coeff * * " + num(K) + " " + num(n) + " 0.5 film ratio 0.8 vreg 0", "run 0"});
       const double got = l.fx(2);
       // eq. (1) in SI: K [viscosity x time^(n-1)] -> Pa s^n
       const double K_si = K * u.viscosity * std::pow(u.time, n - 1.0);
@@ -170,10 +167,11 @@ TEST(Units, PowerLawAgainstTheFormulaInSI)
       const double B_si = 0.8 * R_si, s0_si = s.gap * u.length;
       const double c = B_si * B_si / (R_si * s0_si);
       const double F_si = 2 * MY_PI * K_si * std::pow((2 * n + 1) / n, n) * std::pow(V_si, n) *
-          std::pow(B_si, n + 3) / std::pow(s0_si, 2 * n + 1) * squeeze::film_integral_reference(n, c);
+                          std::pow(B_si, n + 3) / std::pow(s0_si, 2 * n + 1) *
+                          squeeze::film_integral_reference(n, c);
       // LAMMPS's vxmu2f and force units carry 9 to 11 digits
-      EXPECT_LE(std::fabs(got / (F_si / u.force) - 1.0), 1e-8) << u.name << " n=" << n << ": got " << got
-                                                               << ", SI formula " << F_si / u.force;
+      EXPECT_LE(std::fabs(got / (F_si / u.force) - 1.0), 1e-8)
+          << u.name << " n=" << n << ": got " << got << ", SI formula " << F_si / u.force;
     }
   }
 }
@@ -190,8 +188,7 @@ struct DeckResult {
   std::string log;
 };
 
-std::string read_file(const std::string &path)
-{
+std::string read_file(const std::string &path) {
   std::ifstream in(path);
   std::stringstream s;
   s << in.rdbuf();
@@ -201,19 +198,33 @@ std::string read_file(const std::string &path)
 // four spheres (diameter 1) on a square, each edge pair closing at 0.5 from a gap of 0.02 (fast
 // enough to reach smin through the film); the doc page's pair_style and pair_coeff lines, no
 // contact model; dt = 1e-4, well below the pair relaxation time at smin (2.2e-3)
-DeckResult four_spheres(const std::string &style, int steps)
-{
+DeckResult four_spheres(const std::string &style, int steps) {
   DeckResult out;
   const std::string logfile = "squeeze-four-spheres.log", kefile = "squeeze-four-spheres.ke";
   {
     Lammps l(logfile);
-    l.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f", "comm_modify vel yes",
-            "region box block -5 5 -5 5 -5 5", "create_box 1 box", "create_atoms 1 single -0.51 -0.51 0 units box",
-            "create_atoms 1 single 0.51 -0.51 0 units box", "create_atoms 1 single 0.51 0.51 0 units box",
-            "create_atoms 1 single -0.51 0.51 0 units box", "set type 1 diameter 1.0", "set atom 1 vx 0.25 vy 0.25",
-            "set atom 2 vx -0.25 vy 0.25", "set atom 3 vx -0.25 vy -0.25", "set atom 4 vx 0.25 vy -0.25", style,
-            "pair_coeff 1 1 0.01 1.0 0.1 film radius 0.5 smin 1e-4", "fix 1 all nve/sphere", "timestep 1e-4",
-            "thermo_modify lost error", "variable ke equal ke",
+    l.cmds({"units lj",
+            "atom_style sphere",
+            "atom_modify map array",
+            "boundary f f f",
+            "comm_modify vel yes",
+            "region box block -5 5 -5 5 -5 5",
+            "create_box 1 box",
+            "create_atoms 1 single -0.51 -0.51 0 units box",
+            "create_atoms 1 single 0.51 -0.51 0 units box",
+            "create_atoms 1 single 0.51 0.51 0 units box",
+            "create_atoms 1 single -0.51 0.51 0 units box",
+            "set type 1 diameter 1.0",
+            "set atom 1 vx 0.25 vy 0.25",
+            "set atom 2 vx -0.25 vy 0.25",
+            "set atom 3 vx -0.25 vy -0.25",
+            "set atom 4 vx 0.25 vy -0.25",
+            style,
+            "pair_coeff 1 1 0.01 1.0 0.1 film radius 0.5 smin 1e-4",
+            "fix 1 all nve/sphere",
+            "timestep 1e-4",
+            "thermo_modify lost error",
+            "variable ke equal ke",
             "fix ke all print 1 \"${ke}\" file " + kefile + " screen no"});
     try {
       l.cmd("run " + std::to_string(steps));
@@ -240,8 +251,7 @@ DeckResult four_spheres(const std::string &style, int steps)
 }
 }    // namespace
 
-TEST(PaperForms, FourSphereDeckGainsNoEnergy)
-{
+TEST(PaperForms, FourSphereDeckGainsNoEnergy) {
   // the gaps reach smin = 1e-4: c = B^2 / (R s0) = 0.25 / (0.5 s0) = 5000, far beyond A5's 400,
   // where the bare fit of the shipped file is negative (it gained energy and lost atoms)
   const DeckResult r = four_spheres("pair_style squeeze/powerlaw form A5", 3000);
@@ -261,8 +271,7 @@ TEST(PaperForms, FourSphereDeckGainsNoEnergy)
   EXPECT_THAT(r.log, HasSubstr(" to 5000); f was continued there"));
 }
 
-TEST(PaperForms, DefaultFormCountsNothing)
-{
+TEST(PaperForms, DefaultFormCountsNothing) {
   const DeckResult r = four_spheres("pair_style squeeze/powerlaw", 300);
   ASSERT_FALSE(r.lost);
   EXPECT_EQ(r.outside_all, 0.0);
@@ -274,13 +283,16 @@ TEST(PaperForms, DefaultFormCountsNothing)
 ------------------------------------------------------------------------- */
 
 namespace {
-const std::vector<std::string> SPHERES = {"units lj", "atom_style sphere", "comm_modify vel yes",
-                                          "region box block 0 10 0 10 0 10", "create_box 2 box",
-                                          "create_atoms 1 single 5 5 5", "create_atoms 2 single 6.1 5 5",
+const std::vector<std::string> SPHERES = {"units lj",
+                                          "atom_style sphere",
+                                          "comm_modify vel yes",
+                                          "region box block 0 10 0 10 0 10",
+                                          "create_box 2 box",
+                                          "create_atoms 1 single 5 5 5",
+                                          "create_atoms 2 single 6.1 5 5",
                                           "set type * diameter 1.0"};
 
-std::string error_of(const std::vector<std::string> &lines)
-{
+std::string error_of(const std::vector<std::string> &lines) {
   Lammps l;
   try {
     l.cmds(lines);
@@ -291,8 +303,7 @@ std::string error_of(const std::vector<std::string> &lines)
 }
 
 // an A5 file whose n are 1/3 (as the fitter writes it) and 1
-std::string third_file()
-{
+std::string third_file() {
   const std::string path = "squeeze-test-third.sqz";
   std::ofstream out(path);
   out << "# DATE: 2026-12-15 UNITS: dimensionless CONTRIBUTOR: test\nform A5\nc_range 2 400\n"
@@ -302,14 +313,13 @@ std::string third_file()
 }
 }    // namespace
 
-TEST(Log, NamesFileDateFormAndN)
-{
+TEST(Log, NamesFileDateFormAndN) {
   const std::string logfile = "squeeze-announce.log";
   {
     Lammps l(logfile);
     l.cmds(SPHERES);
-    l.cmds({"pair_style squeeze/powerlaw", "pair_coeff 1 1 1.0 0.5 0.3", "pair_coeff 1 2 1.0 1.5 0.3",
-            "pair_coeff 2 2 1.0 0.5 0.3", "run 0", "run 0"});
+    l.cmds({"pair_style squeeze/powerlaw", "pair_coeff 1 1 1.0 0.5 0.3",
+            "pair_coeff 1 2 1.0 1.5 0.3", "pair_coeff 2 2 1.0 0.5 0.3", "run 0", "run 0"});
   }
   const std::string log = read_file(logfile);
   std::remove(logfile.c_str());
@@ -317,14 +327,13 @@ TEST(Log, NamesFileDateFormAndN)
   char resolved[4096];
   ASSERT_NE(realpath((pot + "/squeeze-default.sqz").c_str(), resolved), nullptr);
   const std::string line = std::string("pair squeeze/powerlaw: coefficients from ") + resolved +
-      " (DATE: 2026-12-14), form OCTAVE, n = 0.5 1.5\n";
+                           " (DATE: 2026-12-14), form OCTAVE, n = 0.5 1.5\n";
   EXPECT_THAT(log, HasSubstr(line));
   // once, not at every run
   EXPECT_EQ(log.find(line), log.rfind(line));
 }
 
-TEST(NLookup, WithinRelativeOneInABillion)
-{
+TEST(NLookup, WithinRelativeOneInABillion) {
   const std::string file = third_file();
   for (const std::string &n : {"0.333333333", "0.3333333333", "$(1/3)", "0.33333333333333331"}) {
     Lammps l;
@@ -345,8 +354,7 @@ TEST(NLookup, WithinRelativeOneInABillion)
   std::remove(file.c_str());
 }
 
-TEST(Potentials, NoCompiledInPathToTheSourceTree)
-{
+TEST(Potentials, NoCompiledInPathToTheSourceTree) {
   const char *pot = std::getenv("LAMMPS_POTENTIALS");
   ASSERT_NE(pot, nullptr) << "ctest sets LAMMPS_POTENTIALS";
   const std::string saved = pot;
@@ -362,8 +370,7 @@ TEST(Potentials, NoCompiledInPathToTheSourceTree)
   EXPECT_EQ(error_of(v), "no error");
 }
 
-int main(int argc, char **argv)
-{
+int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
   ::testing::InitGoogleMock(&argc, argv);
   const int rc = RUN_ALL_TESTS();

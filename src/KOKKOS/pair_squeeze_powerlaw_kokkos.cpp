@@ -322,7 +322,8 @@ double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
 // (Sum, Min, Max) over one device function, paid only by decks with a paper form
 template <class DeviceType>
 template <FormKind KIND>
-void PairSqueezePowerlawKokkos<DeviceType>::count_outside_range_kk(double &count, double &cmin, double &cmax)
+void PairSqueezePowerlawKokkos<DeviceType>::count_outside_range_kk(double &count, double &cmin,
+                                                                   double &cmax)
 {
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
   const auto d_neighbors = k_list->d_neighbors;

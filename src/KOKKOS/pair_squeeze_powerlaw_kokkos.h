@@ -299,7 +299,8 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   // the stiffness diagnostic of the CPU class, as a device reduction over the same pair_force()
   template <squeeze::FormKind KIND> double smallest_relaxation_time_kk();
   // paper forms outside the file's c range: the CPU class's count_outside_range() on the device
-  template <squeeze::FormKind KIND> void count_outside_range_kk(double &count, double &cmin, double &cmax);
+  template <squeeze::FormKind KIND>
+  void count_outside_range_kk(double &count, double &cmin, double &cmax);
   template <squeeze::FormKind KIND, squeeze::PowKind POW> void dispatch(EV_FLOAT &ev);
   template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR, int SCATTER>
   void launch(EV_FLOAT &ev);
