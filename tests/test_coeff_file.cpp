@@ -170,3 +170,28 @@ TEST(CoeffFile, ShippedFilesReadAndHoldWhatTheirHeadersSay)
   for (double c : squeeze_test::log_grid(1e-6, 1e12, 500))
     EXPECT_LE(squeeze_test::rel_err(film_integral(store.form, c), film_integral_reference(0.35, c)), 1e-12);
 }
+
+TEST(CoeffFile, NMatchesWithinOneInABillionRelative)
+{
+  const std::string text = "form A5\nc_range 2 400\n"
+                           "n 0.33333333333333331 max_rel_error 1e-3 values 5\n 1 2 3 4 5\n"
+                           "n 0 max_rel_error 1e-3 values 5\n 1 2 3 4 5\n"
+                           "n 2.5 max_rel_error 1e-3 values 5\n 1 2 3 4 5\n";
+  const auto f = read_coeff_file(write_text("third", text));
+  for (double n : {1.0 / 3.0, 0.333333333, 0.3333333333, 0.3333333336})
+    EXPECT_NE(f.find(n), nullptr) << n;
+  for (double n : {0.3333, 0.33333333, 0.3333333340}) EXPECT_EQ(f.find(n), nullptr) << n;
+  EXPECT_NE(f.find(0.0), nullptr);
+  EXPECT_EQ(f.find(1e-12), nullptr);
+  EXPECT_NE(f.find(2.5 * (1 + 9e-10)), nullptr);
+  EXPECT_EQ(f.find(2.5 * (1 + 2e-9)), nullptr);
+  EXPECT_EQ(f.nearest_n(0.3333), "0 and 0.3333333333");
+  // two entries within the tolerance are one n twice
+  const std::string dup = "form A5\nc_range 2 400\n"
+                          "n 0.333333333 max_rel_error 1e-3 values 5\n 1 2 3 4 5\n"
+                          "n 0.33333333333333331 max_rel_error 1e-3 values 5\n 1 2 3 4 5\n";
+  EXPECT_NE(read_error("third-dup", dup).find("duplicate entry for n = 0.3333333333"), std::string::npos)
+      << read_error("third-dup", dup);
+  EXPECT_EQ(fit_command_hint(0.4, FormKind::OCTAVE, "my.sqz"),
+            "squeeze-fit add my.sqz --n 0.4 (into a copy of the file, if it is not yours)");
+}
