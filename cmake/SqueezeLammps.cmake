@@ -39,6 +39,7 @@ add_subdirectory(${SQUEEZE_LAMMPS_DIR}/cmake lammps)
 target_include_directories(lammps PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # the shipped coefficient files go where LAMMPS installs its potentials (found at run time
 # through $LAMMPS_POTENTIALS or bin/../share/lammps/potentials, never a path into this tree)
+include(GNUInstallDirs)
 file(GLOB _squeeze_potentials ${PROJECT_SOURCE_DIR}/potentials/*.sqz)
 install(FILES ${_squeeze_potentials} DESTINATION ${CMAKE_INSTALL_DATADIR}/lammps/potentials)
 set_target_properties(lmp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
