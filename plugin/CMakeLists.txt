@@ -41,7 +41,6 @@ target_compile_options(squeezeplugin PRIVATE ${_lammps_flags} -O3)
 target_include_directories(squeezeplugin PRIVATE ${_squeeze_top}/src ${_squeeze_top}/src/KOKKOS
                                                  ${LAMMPS_SOURCE_DIR}/src ${LAMMPS_SOURCE_DIR}/src/KOKKOS)
 target_compile_definitions(squeezeplugin PRIVATE SQUEEZE_LAMMPS_VERSION=${SQUEEZE_LAMMPS_VERSION}
-                                                 SQUEEZE_POTENTIALS_DIR="${_squeeze_top}/potentials"
                                                  $<$<BOOL:${_kokkos}>:SQUEEZE_PLUGIN_KOKKOS>)
 if(_kokkos)
   # the Kokkos in liblammps was built with -fopenmp; the module needs the same OpenMP runtime

@@ -95,3 +95,20 @@ target_include_directories(test_squeeze_conventions PRIVATE ${SQUEEZE_LAMMPS_HEA
 target_link_libraries(test_squeeze_conventions PRIVATE ${SQUEEZE_LAMMPS_LIB} GTest::gtest GTest::gmock MPI::MPI_CXX)
 add_test(NAME SqueezeConventions COMMAND test_squeeze_conventions WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(SqueezeConventions PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
+
+# ---- unit styles against pair lubricate and SI, paper forms outside their range, log, n lookup,
+# potentials lookup (issue 11)
+add_executable(test_squeeze_units test_squeeze_units.cpp)
+target_include_directories(test_squeeze_units PRIVATE ${SQUEEZE_LAMMPS_HEADERS} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_squeeze_units PRIVATE ${SQUEEZE_LAMMPS_LIB} GTest::gtest GTest::gmock MPI::MPI_CXX)
+add_test(NAME SqueezeUnits COMMAND test_squeeze_units WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(SqueezeUnits PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
+
+# the command lines of README and the doc page, as written; the main example
+add_test(NAME SqueezeDocCommands
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/doc_commands.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_BINARY_DIR}/doc-commands)
+set_tests_properties(SqueezeDocCommands PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
+add_test(NAME ExampleTwoSpheres COMMAND bash ${PROJECT_SOURCE_DIR}/examples/two-spheres/run.sh ${SQUEEZE_LMP_EXE})
+set_tests_properties(ExampleTwoSpheres PROPERTIES ENVIRONMENT
+                     "${SQUEEZE_TEST_ENV};WORK=${CMAKE_BINARY_DIR}/examples/two-spheres")
