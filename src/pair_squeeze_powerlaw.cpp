@@ -683,9 +683,12 @@ void PairSqueezePowerlaw::read_coefficients()
   const ssize_t len = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
   if (len > 0) {
     exe[len] = '\0';
-    // the folder above bin/ (utils::path_dirname in 2021 is platform::path_dirname since)
+    // the folder above bin/ (by hand: utils::path_dirname of 2021 is platform:: since)
     std::string prefix = exe;
-    for (int up = 0; up < 2; up++) prefix = prefix.substr(0, prefix.find_last_of('/') == std::string::npos ? 0 : prefix.find_last_of('/'));
+    for (int up = 0; up < 2; up++) {
+      const auto slash = prefix.find_last_of('/');
+      prefix = slash == std::string::npos ? std::string() : prefix.substr(0, slash);
+    }
     installed = prefix + "/share/lammps/potentials";
   }
   if (path.empty() && !installed.empty() && std::ifstream(installed + "/" + name).good())
