@@ -49,7 +49,7 @@ endif()
 
 # ---- core tests ------------------------------------------------------------------------------
 add_executable(test_squeeze_core tests/test_reference.cpp tests/test_forms.cpp tests/test_coeff_file.cpp
-                                 tests/test_force.cpp tests/test_fitter.cpp tests/test_stability.cpp
+                                 tests/test_force.cpp tests/test_fitter.cpp tests/test_stability.cpp tests/test_implicit.cpp
                                  fitter/fit_forms.cpp)
 target_include_directories(test_squeeze_core PRIVATE ${PROJECT_SOURCE_DIR}/fitter ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(test_squeeze_core PRIVATE squeeze_core GSL::gsl GSL::gslcblas GTest::gtest GTest::gtest_main)

@@ -1,0 +1,459 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   squeeze-powerlaw: the coupled implicit lubrication step of `stable yes` (issue 9).
+   SPDX-License-Identifier: GPL-2.0-or-later
+
+   Header-only and free of LAMMPS, like squeeze_core.h; the pair style supplies the pairs, the
+   masses and the communication (Comm below), the core tests a serial Comm.
+
+   Step. With every force but lubrication known, v* is the velocity of the next drift that those
+   forces alone give (velocity Verlet: v* = v(n-1/2) + dt f_other / m). Geometry is frozen at the
+   step's positions: pair p = (i, j) has the unit normal e = (x_i - x_j) / r and the approach
+   speed V = -(v_i - v_j) . e. The new velocities v = v* + u solve one backward-Euler step of
+   m dv/dt = f_other + sum_p F_p(V_p) (+e on i, -e on j), i.e. they minimise the convex
+     Phi(u) = sum_dof (m / dt) u^2 / 2 + sum_p D_p(V_p(u)),   D_p' = F_p,                  (1)
+   D_p = A |V|^(n+1) / (n+1) (the linear law, A vreg^(n-1) V^2 / 2, below vreg). Phi is strictly
+   convex (the mass term), so the minimum is unique, and it is found by Newton's method with a
+   line search (Phi is C^1; its Hessian is capped where dF/dV = n F / V diverges as V -> 0 for
+   n < 1 without vreg) and preconditioned (3x3 block-Jacobi) conjugate gradients for the Newton
+   systems, matrix-free: every product is a loop over the pairs.
+   The lubrication force of pair p is then F_p(V_p(v)): with it the integrator's next drift is v.
+
+   Properties (exact at the solution, to the solver tolerance in practice):
+   - kinetic energy: KE(v) - KE(v*) = -dt sum_p F_p V_p - sum m |u|^2 / 2 <= 0, since F V >= 0:
+     lubrication never raises the kinetic energy over what the other forces give;
+   - momentum: every pair's force acts with opposite signs on its two atoms;
+   - a held degree of freedom (infinite mass: no integrator moves the atom, or a fix sets its
+     force) is not an unknown: u = 0 there.
+
+   Gap guard: while a gap is above the floor, no step may close it below half the floor. The
+   constraint V_p <= (gap - keep) / dt is added to (1) by an augmented Lagrangian,
+     + (1 / (2 rho)) [max(0, lambda + rho (V - V_max))^2 - lambda^2],
+   whose multiplier lambda is raised until every guarded pair keeps its gap (target
+   V_max = (gap - 0.75 floor) / dt, accepted at (gap - 0.5 floor) / dt). Its force
+   max(0, lambda + rho (V - V_max)) only opposes an approach, so it adds no kinetic energy.
+------------------------------------------------------------------------- */
+
+#ifndef SQUEEZE_IMPLICIT_H
+#define SQUEEZE_IMPLICIT_H
+
+#include "squeeze_core.h"
+
+#include <cmath>
+#include <vector>
+
+namespace squeeze {
+
+/* ----------------------------------------------------------------------
+   A pair's damper at its frozen gap: F(V) = sign(V) A phi(|V|), phi(s) = s^n for s >= vreg and
+   s vreg^(n-1) below (matched at vreg), with its potential D and slope dF/dV
+------------------------------------------------------------------------- */
+
+struct DamperLaw {
+  double A = 0.0;       // force per unit speed^n (prefactor f(n, c) B^(n+3) / s0^(2n+1))
+  double n = 1.0;       // flow index
+  double vreg = 0.0;    // linear law below this speed
+  double lin = 0.0;     // A vreg^(n-1): slope of the linear law
+  double d_off = 0.0;   // A vreg^(n+1) (1/2 - 1/(n+1)): makes D continuous at vreg
+};
+
+SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg)
+{
+  DamperLaw L;
+  L.A = A;
+  L.n = n;
+  L.vreg = vreg;
+  if (vreg > 0.0) {
+    L.lin = A * std::pow(vreg, n - 1.0);
+    L.d_off = L.lin * vreg * vreg * (0.5 - 1.0 / (n + 1.0));
+  }
+  return L;
+}
+
+// s^n with the flow indices a scene is likely to use done without std::pow
+SQUEEZE_FUNCTION double damper_pow(double s, double n)
+{
+  if (n == 1.0) return s;
+  if (n == 0.5) return std::sqrt(s);
+  if (n == 1.5) return s * std::sqrt(s);
+  return std::pow(s, n);
+}
+
+// F(V), signed: > 0 on approach (V > 0)
+SQUEEZE_FUNCTION double damper_force(const DamperLaw &L, double V)
+{
+  const double s = std::fabs(V);
+  const double F = s < L.vreg ? L.lin * s : L.A * damper_pow(s, L.n);
+  return V >= 0.0 ? F : -F;
+}
+
+// dF/dV >= 0 (INFINITY at V = 0 for n < 1 without vreg)
+SQUEEZE_FUNCTION double damper_slope(const DamperLaw &L, double V)
+{
+  const double s = std::fabs(V);
+  if (s < L.vreg) return L.lin;
+  if (s > 0.0) return L.n * L.A * damper_pow(s, L.n) / s;
+  return L.n < 1.0 ? INFINITY : (L.n == 1.0 ? L.A : 0.0);
+}
+
+// D(V) = integral_0^|V| F, convex and even
+SQUEEZE_FUNCTION double damper_potential(const DamperLaw &L, double V)
+{
+  const double s = std::fabs(V);
+  if (s < L.vreg) return 0.5 * L.lin * s * s;
+  return L.A * damper_pow(s, L.n) * s / (L.n + 1.0) + L.d_off;
+}
+
+/* ----------------------------------------------------------------------
+   The coupled solve
+------------------------------------------------------------------------- */
+
+struct ImplicitPair {
+  int i = 0, j = 0;          // local atom indices; j may be a ghost
+  int to_j = 1;              // 1: this rank adds the pair's terms to j (j owned, or newton on)
+  double weight = 1.0;       // the pair's share in global sums: 1/2 where two ranks hold it
+  double e[3] = {0, 0, 0};   // unit normal (x_i - x_j) / r
+  DamperLaw law;
+  double vstar = 0.0;        // approach speed that the other forces alone give
+  double v_max = INFINITY;   // gap guard: target bound on V (INFINITY: no guard)
+  double v_accept = INFINITY;// gap guard: accepted bound on V
+  double rho = 0.0;          // gap guard: penalty
+  double lambda = 0.0;       // gap guard: multiplier
+  double k_cap = INFINITY;   // largest slope used in the Newton matrix
+  // per iterate
+  double speed = 0.0;        // V at the current iterate
+  double slope = 0.0;        // Newton matrix entry of the pair: capped dF/dV + guard
+  double force = 0.0;        // F(V) + guard force: > 0 repulsive; the result
+};
+
+struct ImplicitSettings {
+  double tol = 1e-10;     // relative residual |grad Phi| / (|m u / dt| + |sum of pair forces|)
+  int max_newton = 50;    // Newton iterations per guard round
+  int max_cg = 2000;      // CG iterations per Newton system
+  int max_guard = 30;     // guard rounds (multiplier updates)
+};
+
+struct ImplicitStats {
+  int newton = 0, cg = 0, guard_rounds = 0;
+  double residual = 0.0;
+  bool converged = true;
+  int guard_violations = 0;    // pairs that still close below half the floor (0 when converged)
+};
+
+// Guard terms of a pair at approach speed V: its force and slope
+SQUEEZE_FUNCTION double guard_force(const ImplicitPair &p, double V)
+{
+  if (!(p.v_max < INFINITY)) return 0.0;
+  const double t = p.lambda + p.rho * (V - p.v_max);
+  return t > 0.0 ? t : 0.0;
+}
+
+SQUEEZE_FUNCTION double guard_potential(const ImplicitPair &p, double V)
+{
+  if (!(p.v_max < INFINITY)) return 0.0;
+  const double t = guard_force(p, V);
+  return (t * t - p.lambda * p.lambda) / (2.0 * p.rho);
+}
+
+// The solve's settings of a pair with surface gap `gap`, gap floor `floor` and reduced mass mu
+// (the free atom's mass where the other is held): the gap guard while the gap is above the floor
+// (penalty rho = 100 mu / dt: stiff against the pair's inertia, mild for CG), and the cap of the
+// Newton matrix, 1e12 mu / dt, far above any slope that changes the step.
+SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, double mu, double dt)
+{
+  p.k_cap = 1e12 * mu / dt;
+  if (gap > floor) {
+    p.v_max = (gap - 0.75 * floor) / dt;
+    p.v_accept = (gap - 0.5 * floor) / dt;
+    p.rho = 100.0 * mu / dt;
+  }
+}
+
+/* Comm must provide (the pair style: LAMMPS communication; tests: serial, no ghosts)
+     void forward(double *data, int width);  // owners' values -> their ghost copies
+     void reverse(double *data, int width);  // ghost entries added to their owners
+     void sum(double *data, int count);      // global sums, in place
+   Arrays hold `width` values per atom, owned atoms first (nlocal), then ghosts (nall).
+   mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one. u[3 nall]: on entry the initial
+   guess (held entries 0; ghosts are filled here), on return the solution. */
+template <class Comm> class ImplicitSolver {
+ public:
+  ImplicitSolver(std::vector<ImplicitPair> &pairs_, int nlocal_, int nall_, const double *mdt_, Comm &comm_) :
+      pairs(pairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_)
+  {
+  }
+
+  ImplicitStats solve(std::vector<double> &u, const ImplicitSettings &set)
+  {
+    ImplicitStats st;
+    const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+    u.resize(n3, 0.0);
+    g.assign(n3, 0.0);
+    p.assign(n3, 0.0);
+    for (int i = 0; i < 3 * nlocal; i++)
+      if (mdt[i] == 0.0) u[i] = 0.0;
+    comm.forward(u.data(), 3);
+    // the guess or zero, whichever is lower
+    {
+      std::vector<double> zero(n3, 0.0);
+      double phi_guess = 0, d_guess = 0, phi_zero = 0, d_zero = 0;
+      line_values(u, zero, 0.0, phi_guess, d_guess);
+      line_values(zero, zero, 0.0, phi_zero, d_zero);
+      if (phi_zero < phi_guess) u.swap(zero);
+    }
+    for (int round = 0; round <= set.max_guard; ++round) {
+      st.guard_rounds = round;
+      bool done = false;
+      for (int it = 0; it < set.max_newton; ++it) {
+        st.residual = gradient(u);
+        if (st.residual <= set.tol) {
+          done = true;
+          break;
+        }
+        ++st.newton;
+        const double eta = std::fmin(0.1, std::sqrt(st.residual));
+        st.cg += newton_direction(eta, set.max_cg);
+        comm.forward(p.data(), 3);
+        const double alpha = line_search(u);
+        for (std::size_t k = 0; k < n3; ++k) u[k] += alpha * p[k];
+      }
+      if (!done) st.residual = gradient(u);
+      st.converged = st.residual <= set.tol;
+      // gap guard: raise the multipliers of the pairs that close too far; done when none does
+      int viol = 0;
+      for (auto &q : pairs) {
+        if (!(q.v_max < INFINITY)) continue;
+        if (q.speed > q.v_accept) ++viol;
+      }
+      double v = viol;
+      comm.sum(&v, 1);
+      st.guard_violations = static_cast<int>(v);
+      if (st.guard_violations == 0 || round == set.max_guard) break;
+      for (auto &q : pairs)
+        if (q.v_max < INFINITY) q.lambda = guard_force(q, q.speed);
+    }
+    return st;
+  }
+
+ private:
+  std::vector<ImplicitPair> &pairs;
+  const int nlocal, nall;
+  const double *mdt;
+  Comm &comm;
+  std::vector<double> g, p, r, z, d, q, x, block;
+
+  static double approach(const ImplicitPair &q, const double *w)
+  {
+    const double *wi = w + 3 * q.i, *wj = w + 3 * q.j;
+    return -((wi[0] - wj[0]) * q.e[0] + (wi[1] - wj[1]) * q.e[1] + (wi[2] - wj[2]) * q.e[2]);
+  }
+
+  // gradient of Phi at u into g (owned), pair speeds, forces and Newton slopes; the relative
+  // residual |g| / (|m u / dt| + |sum of pair forces|) over the free degrees of freedom
+  double gradient(const std::vector<double> &u)
+  {
+    std::fill(g.begin(), g.end(), 0.0);
+    for (auto &q : pairs) {
+      const double V = q.vstar + approach(q, u.data());
+      q.speed = V;
+      q.force = damper_force(q.law, V) + guard_force(q, V);
+      double k = damper_slope(q.law, V);
+      if (!(k <= q.k_cap)) k = q.k_cap;
+      if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) k += q.rho;
+      q.slope = k;
+      for (int c = 0; c < 3; c++) {
+        g[3 * q.i + c] -= q.force * q.e[c];
+        if (q.to_j) g[3 * q.j + c] += q.force * q.e[c];
+      }
+    }
+    comm.reverse(g.data(), 3);
+    double norms[3] = {0, 0, 0};    // |g|^2, |m u / dt|^2, |pair forces|^2
+    for (int k = 0; k < 3 * nlocal; k++) {
+      if (mdt[k] == 0.0) {
+        g[k] = 0.0;
+        continue;
+      }
+      const double inertia = mdt[k] * u[k];
+      norms[1] += inertia * inertia;
+      norms[2] += g[k] * g[k];
+      g[k] += inertia;
+      norms[0] += g[k] * g[k];
+    }
+    comm.sum(norms, 3);
+    if (norms[0] == 0.0) return 0.0;
+    return std::sqrt(norms[0]) / (std::sqrt(norms[1]) + std::sqrt(norms[2]));
+  }
+
+  // out = H w over the owned atoms (w needs its ghosts)
+  void product(const std::vector<double> &w, std::vector<double> &out)
+  {
+    std::fill(out.begin(), out.end(), 0.0);
+    for (const auto &q : pairs) {
+      const double s = -q.slope * approach(q, w.data());    // slope * (w_i - w_j) . e
+      for (int c = 0; c < 3; c++) {
+        out[3 * q.i + c] += s * q.e[c];
+        if (q.to_j) out[3 * q.j + c] -= s * q.e[c];
+      }
+    }
+    comm.reverse(out.data(), 3);
+    for (int k = 0; k < 3 * nlocal; k++) out[k] = mdt[k] == 0.0 ? 0.0 : out[k] + mdt[k] * w[k];
+  }
+
+  // 3x3 blocks of H per owned atom, inverted (held rows and columns: identity)
+  void build_preconditioner()
+  {
+    block.assign(6 * static_cast<std::size_t>(nall), 0.0);
+    for (const auto &q : pairs) {
+      const double *e = q.e;
+      const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2], e[0] * e[1], e[0] * e[2], e[1] * e[2]};
+      for (int c = 0; c < 6; c++) {
+        block[6 * q.i + c] += q.slope * b[c];
+        if (q.to_j) block[6 * q.j + c] += q.slope * b[c];
+      }
+    }
+    comm.reverse(block.data(), 6);
+    for (int i = 0; i < nlocal; i++) {
+      double *B = &block[6 * i];
+      const double *w = mdt + 3 * i;
+      // full symmetric matrix, held rows/columns replaced by the identity
+      double M[3][3] = {{B[0], B[3], B[4]}, {B[3], B[1], B[5]}, {B[4], B[5], B[2]}};
+      for (int a = 0; a < 3; a++) {
+        if (w[a] == 0.0) {
+          for (int b2 = 0; b2 < 3; b2++) M[a][b2] = M[b2][a] = 0.0;
+          M[a][a] = 1.0;
+        } else {
+          M[a][a] += w[a];
+        }
+      }
+      // inverse of the SPD 3x3 by cofactors
+      const double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
+      const double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
+      const double c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
+      const double det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
+      const double inv = 1.0 / det;
+      B[0] = c00 * inv;
+      B[1] = (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * inv;
+      B[2] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * inv;
+      B[3] = c01 * inv;    // (1,0) = (0,1)
+      B[4] = c02 * inv;    // (2,0)
+      B[5] = (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * inv;    // (2,1)
+      if (!(det > 0.0) || !std::isfinite(inv)) {
+        // degenerate (should not happen: the mass term is positive): plain Jacobi
+        B[3] = B[4] = B[5] = 0.0;
+        for (int a = 0; a < 3; a++) B[a] = 1.0 / M[a][a];
+      }
+    }
+  }
+
+  void precondition(const std::vector<double> &in, std::vector<double> &out) const
+  {
+    for (int i = 0; i < nlocal; i++) {
+      const double *B = &block[6 * i];
+      const double *a = &in[3 * i];
+      out[3 * i] = B[0] * a[0] + B[3] * a[1] + B[4] * a[2];
+      out[3 * i + 1] = B[3] * a[0] + B[1] * a[1] + B[5] * a[2];
+      out[3 * i + 2] = B[4] * a[0] + B[5] * a[1] + B[2] * a[2];
+      for (int c = 0; c < 3; c++)
+        if (mdt[3 * i + c] == 0.0) out[3 * i + c] = 0.0;
+    }
+  }
+
+  // p = -H^-1 g by preconditioned CG to relative residual eta; returns the iterations
+  int newton_direction(double eta, int max_cg)
+  {
+    const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+    build_preconditioner();
+    r.assign(n3, 0.0);
+    z.assign(n3, 0.0);
+    d.assign(n3, 0.0);
+    q.assign(n3, 0.0);
+    std::fill(p.begin(), p.end(), 0.0);
+    for (int k = 0; k < 3 * nlocal; k++) r[k] = -g[k];
+    precondition(r, z);
+    double sums[2] = {0, 0};
+    for (int k = 0; k < 3 * nlocal; k++) {
+      sums[0] += r[k] * z[k];
+      sums[1] += r[k] * r[k];
+    }
+    comm.sum(sums, 2);
+    double rz = sums[0];
+    const double r0 = std::sqrt(sums[1]);
+    if (r0 == 0.0) return 0;
+    for (int k = 0; k < 3 * nlocal; k++) d[k] = z[k];
+    int it = 0;
+    while (it < max_cg) {
+      ++it;
+      comm.forward(d.data(), 3);
+      product(d, q);
+      double dq = 0.0;
+      for (int k = 0; k < 3 * nlocal; k++) dq += d[k] * q[k];
+      comm.sum(&dq, 1);
+      if (!(dq > 0.0)) break;
+      const double alpha = rz / dq;
+      for (int k = 0; k < 3 * nlocal; k++) {
+        p[k] += alpha * d[k];
+        r[k] -= alpha * q[k];
+      }
+      precondition(r, z);
+      sums[0] = sums[1] = 0.0;
+      for (int k = 0; k < 3 * nlocal; k++) {
+        sums[0] += r[k] * z[k];
+        sums[1] += r[k] * r[k];
+      }
+      comm.sum(sums, 2);
+      if (std::sqrt(sums[1]) <= eta * r0) break;
+      const double beta = sums[0] / rz;
+      rz = sums[0];
+      for (int k = 0; k < 3 * nlocal; k++) d[k] = z[k] + beta * d[k];
+    }
+    return it;
+  }
+
+  // Phi(u + alpha w) and its derivative in alpha (u, w with ghosts)
+  void line_values(const std::vector<double> &u, const std::vector<double> &w, double alpha, double &phi,
+                   double &dphi)
+  {
+    double s[2] = {0, 0};
+    for (const auto &qq : pairs) {
+      const double Vu = qq.vstar + approach(qq, u.data());
+      const double dV = approach(qq, w.data());
+      const double V = Vu + alpha * dV;
+      s[0] += qq.weight * (damper_potential(qq.law, V) + guard_potential(qq, V));
+      s[1] += qq.weight * (damper_force(qq.law, V) + guard_force(qq, V)) * dV;
+    }
+    for (int k = 0; k < 3 * nlocal; k++) {
+      if (mdt[k] == 0.0) continue;
+      const double uk = u[k] + alpha * w[k];
+      s[0] += 0.5 * mdt[k] * uk * uk;
+      s[1] += mdt[k] * uk * w[k];
+    }
+    comm.sum(s, 2);
+    phi = s[0];
+    dphi = s[1];
+  }
+
+  // step length along p: the Newton step where it decreases Phi enough (Armijo) or where Phi is
+  // still descending there (convexity: then Phi fell); otherwise a secant step on dPhi/dalpha
+  // towards the minimum. The derivative test holds where rounding hides Phi's decrease near the
+  // solution.
+  double line_search(const std::vector<double> &u)
+  {
+    double phi0, d0;
+    line_values(u, p, 0.0, phi0, d0);
+    if (!(d0 < 0.0)) return 0.0;
+    double alpha = 1.0, phi, dphi;
+    line_values(u, p, alpha, phi, dphi);
+    for (int k = 0; k < 60; ++k) {
+      if (dphi <= 0.0 || phi <= phi0 + 1e-4 * alpha * d0) return alpha;
+      double next = alpha * d0 / (d0 - dphi);    // root of the secant of dPhi on [0, alpha]
+      if (!(next > 0.05 * alpha)) next = 0.05 * alpha;
+      if (!(next < 0.95 * alpha)) next = 0.95 * alpha;
+      alpha = next;
+      line_values(u, p, alpha, phi, dphi);
+    }
+    return 0.0;
+  }
+};
+
+}    // namespace squeeze
+
+#endif

@@ -1,0 +1,159 @@
+/* The coupled implicit step of `stable yes` (squeeze_implicit.h), without LAMMPS: the damper
+   law against finite differences, the solve against its optimality condition evaluated from the
+   papers' formula (nbody_ode.h), energy and momentum, held spheres, and short trajectories of a
+   chain against RK4.
+   SPDX-License-Identifier: GPL-2.0-or-later */
+#include "nbody_step.h"
+#include "squeeze_coeffs.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace squeeze;
+using squeeze_test::Spheres;
+
+namespace {
+const FilmForm *octave_form(double n)
+{
+  static std::vector<FilmFormStore> stores;
+  static const auto file = read_coeff_file(std::string(SQUEEZE_POTENTIALS_DIR) + "/squeeze-default.sqz");
+  for (const auto &s : stores)
+    if (s.form.n == n) return &s.form;
+  stores.reserve(16);
+  stores.push_back(make_film_form(file.form, *file.find(n)));
+  return &stores.back().form;
+}
+
+double kinetic(const Spheres &s, const std::vector<double> &v)
+{
+  double e = 0;
+  for (int i = 0; i < s.count(); i++)
+    for (int c = 0; c < 3; c++) e += 0.5 * s.mass[i] * v[3 * i + c] * v[3 * i + c];
+  return e;
+}
+}    // namespace
+
+TEST(ImplicitLaw, PotentialForceSlopeAgreeWithFiniteDifferences)
+{
+  for (double n : {0.3, 0.5, 1.0, 1.5, 2.0})
+    for (double vreg : {0.0, 0.2}) {
+      const DamperLaw L = damper_law(3.0, n, vreg);
+      for (double V : {-2.0, -0.15, 0.05, 0.19, 0.21, 0.7, 3.0}) {
+        const double h = 1e-6 * std::fmax(std::fabs(V), 1e-3);
+        const double dD = (damper_potential(L, V + h) - damper_potential(L, V - h)) / (2 * h);
+        const double dF = (damper_force(L, V + h) - damper_force(L, V - h)) / (2 * h);
+        EXPECT_NEAR(dD, damper_force(L, V), 1e-7 * std::fabs(damper_force(L, V)) + 1e-12) << n << " " << V;
+        EXPECT_NEAR(dF, damper_slope(L, V), 1e-6 * damper_slope(L, V)) << n << " " << V;
+        // the law itself: A |V|^n above vreg, matched linear law below
+        const double s = std::fabs(V);
+        const double want = s >= vreg ? 3.0 * std::pow(s, n) : 3.0 * std::pow(vreg, n) * s / vreg;
+        EXPECT_NEAR(std::fabs(damper_force(L, V)), want, 1e-14 * want) << n << " " << V;
+      }
+      // D is continuous at vreg
+      if (vreg > 0)
+        EXPECT_NEAR(damper_potential(L, vreg * (1 - 1e-12)), damper_potential(L, vreg * (1 + 1e-12)),
+                    1e-10 * damper_potential(L, vreg));
+    }
+}
+
+TEST(ImplicitSolve, OptimalityEnergyMomentum)
+{
+  // a 19-sphere cluster moving at random: the solution satisfies m (v - v*) / dt = sum of the
+  // pair forces at v, with those forces evaluated here from the formula
+  for (double n : {0.5, 1.0, 1.5})
+    for (double dt : {1e-4, 1e-2, 0.1}) {    // (larger steps close gaps: the guard acts)
+      Spheres s = squeeze_test::make_cluster(0.1, 1.0, n, 0.5, 7);
+      s.form = octave_form(n);
+      std::mt19937 rng(3);
+      std::uniform_real_distribution<double> U(-1, 1);
+      for (auto &v : s.v) v = 0.1 * U(rng);
+      ImplicitSettings set;
+      set.tol = 1e-12;
+      ImplicitStats st;
+      const auto f = squeeze_test::implicit_forces(s, dt, set, &st);
+      ASSERT_TRUE(st.converged) << "residual " << st.residual;
+      std::vector<double> vnew(s.v), vstar(s.v);
+      for (int i = 0; i < s.count(); i++)
+        for (int c = 0; c < 3; c++) {
+          vstar[3 * i + c] += dt * s.load[3 * i + c] / s.mass[i];
+          vnew[3 * i + c] = vstar[3 * i + c] + dt * f[3 * i + c] / s.mass[i];
+        }
+      // optimality: the forces at the new velocities, from the formula
+      std::vector<double> a;
+      s.accelerations(s.x, vnew, a);
+      double err = 0, scale = 0, mom[3] = {0, 0, 0}, fmax = 0;
+      for (int i = 0; i < s.count(); i++)
+        for (int c = 0; c < 3; c++) {
+          const double want = a[3 * i + c] * s.mass[i] - s.load[3 * i + c];
+          err = std::fmax(err, std::fabs(f[3 * i + c] - want));
+          scale = std::fmax(scale, std::fabs(want));
+          mom[c] += f[3 * i + c];
+          fmax = std::fmax(fmax, std::fabs(f[3 * i + c]));
+        }
+      EXPECT_LE(err, 1e-9 * scale) << "n=" << n << " dt=" << dt;
+      for (double m : mom) EXPECT_LE(std::fabs(m), 64 * 2.2e-16 * fmax * s.count());
+      EXPECT_LE(kinetic(s, vnew), kinetic(s, vstar)) << "n=" << n << " dt=" << dt;
+      std::printf("cluster n=%.1f dt=%g: newton %d cg %d residual %.2e\n", n, dt, st.newton, st.cg, st.residual);
+    }
+}
+
+TEST(ImplicitSolve, HeldSphereIsNotMovedAndGuardKeepsTheGap)
+{
+  // a sphere driven hard onto a held one at a huge step: held stays at rest (u = 0), the gap
+  // guard keeps the gap above half the floor
+  Spheres s;
+  s.n = 1.0;
+  s.smin = 0.01;
+  s.form = octave_form(1.0);
+  s.add(0, 0, 0, 1.0, 1.0);
+  s.add(1.05, 0, 0, 1.0, 1.0);
+  s.held[0] = 1;
+  s.load[3] = -1e3;
+  s.v[3] = -5.0;
+  ImplicitSettings set;
+  ImplicitStats st;
+  const double dt = 1.0;
+  const auto f = squeeze_test::implicit_forces(s, dt, set, &st);
+  EXPECT_TRUE(st.converged);
+  EXPECT_EQ(st.guard_violations, 0);
+  const double v1 = s.v[3] + dt * (s.load[3] + f[3]) / s.mass[1];
+  const double gap_next = 0.05 + dt * v1;
+  EXPECT_GE(gap_next, 0.5 * s.smin);
+  EXPECT_LT(gap_next, 0.05);
+  EXPECT_GE(v1, s.v[3] + dt * s.load[3] / s.mass[1]);    // only slowed down
+}
+
+TEST(ImplicitTrajectory, ThreeSphereChainAgainstRK4)
+{
+  // the chain: d = 1, density 1, gaps 0.1, K = 1, n = 1, unit loads on the end spheres
+  // (here with random loads on top); the per-pair mode was 8% off at 0.1 tau, 80% at tau
+  for (double n : {0.5, 1.0, 1.5}) {
+    Spheres s = squeeze_test::make_chain(3, 0.1, 1.0, n, 0.3, 11);
+    s.form = octave_form(n);
+    const auto pairs = s.close_pairs(0.2);
+    Spheres ref = s;
+    const double T = 0.4;
+    ref.advance(T, 0.05, 1e-3);
+    const auto want = ref.gaps(pairs);
+    double tau = 0;
+    {
+      std::vector<double> a;
+      Spheres probe = ref;
+      probe.accelerations(probe.x, probe.v, a, &tau);
+    }
+    for (double ratio : {0.1, 1.0, 10.0}) {
+      const double dt = ratio * tau;
+      const long steps = std::lround(T / dt);
+      squeeze_test::VerletImplicit run(s, T / steps, ImplicitSettings());
+      run.run(steps);
+      const auto got = run.s.gaps(pairs);
+      double err = 0;
+      for (std::size_t k = 0; k < got.size(); k++) err = std::fmax(err, std::fabs(got[k] - want[k]));
+      std::printf("chain3 n=%.1f dt/tau=%g (tau %.3g): gap error %.2e (gaps %.4f %.4f)\n", n, ratio, tau, err,
+                  got[0], got[1]);
+      EXPECT_TRUE(run.converged);
+      EXPECT_LE(err, 0.02 * ratio + 1e-4) << "n=" << n << " dt/tau=" << ratio;
+    }
+  }
+}
