@@ -32,5 +32,5 @@ void FixSqueezeStable::setup(int vflag)
 
 void FixSqueezeStable::post_force(int /*vflag*/)
 {
-  pair->apply_stable_correction();
+  pair->stable_step();
 }

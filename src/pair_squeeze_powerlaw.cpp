@@ -43,15 +43,16 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
     maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
-    check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0)
+    stable_tol(1e-10), stable_iter(50), integrate_groups(0), move_groups(0), stat_solves(0), stat_newton(0),
+    stat_cg(0), stat_unconverged(0), stat_guard(0), stat_newton_max(0), warned_unconverged(0),
+    stat_residual_max(0.0), comm_ptr(nullptr), comm_width(0), check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0)
 {
   nextra = 2;    // compute pair: tau_min, dt / tau_min
   pvector = new double[nextra];
   pvector[0] = INFINITY;
   pvector[1] = 0.0;
-  comm_forward = 3;    // stable mode: partner counts, accelerations, lubrication forces
-  comm_reverse = 3;
-  comm_data = CommData::PARTNERS;
+  comm_forward = 4;    // stable mode: accelerations and held flags, solver vectors
+  comm_reverse = 6;    // stable mode: solver vectors, preconditioner blocks
   single_enable = 1;
   restartinfo = 1;
   writedata = 1;
@@ -105,12 +106,11 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   if (neighbor->ago == 0) check_radii_against_cutoff();
 
   const bool newton = force->newton_pair != 0;
-  if (stable) count_partners();    // also clears the per-atom lubrication forces
   // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
-  // x virial/energy tally x newton
+  // x virial/energy tally x newton. Stable mode in dynamics: no force here; fix SQUEEZE_STABLE
+  // adds the implicit ones (stable_step) once every other force is known.
 #define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON)   \
-  if (stable) eval<KIND, POW, EV, NEWTON, 1>();          \
-  else eval<KIND, POW, EV, NEWTON, 0>();
+  if (!implicit_now()) eval<KIND, POW, EV, NEWTON>();
 #define SQUEEZE_DISPATCH_FLAGS(KIND, POW)                \
   if (evflag) {                                          \
     if (newton) { SQUEEZE_DISPATCH_MODE(KIND, POW, 1, 1) } \
@@ -137,10 +137,6 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
 #undef SQUEEZE_DISPATCH_FLAGS
 #undef SQUEEZE_DISPATCH_MODE
 
-  if (stable && force->newton_pair) {
-    comm_data = CommData::LUBRICATION;
-    squeeze_compat::reverse_comm(comm, this);
-  }
   if (vflag_fdotr) virial_fdotr_compute();
 
   if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) {
@@ -152,14 +148,13 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
       case FormKind::EXACT: tau_min = smallest_relaxation_time<FormKind::EXACT>(); break;
     }
     report_stiffness();
+    if (!diagnose_next) report_solver();
     diagnose_next = false;
   }
 }
 
-template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR, int STABLE>
-void PairSqueezePowerlaw::eval()
+template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void PairSqueezePowerlaw::eval()
 {
-  double *const lub = STABLE ? lubrication.data() : nullptr;
   const double dt = update->dt;
   const double *const *const x = atom->x;
   const double *const *const v = atom->v;
@@ -206,138 +201,22 @@ void PairSqueezePowerlaw::eval()
         f[j][0] -= fx;
         f[j][1] -= fy;
         f[j][2] -= fz;
-        if (STABLE) {
-          lub[3 * j] -= fx;
-          lub[3 * j + 1] -= fy;
-          lub[3 * j + 2] -= fz;
-        }
       }
       if (EVFLAG) ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fx, fy, fz, delx, dely, delz);
     }
     f[i][0] += fxtmp;
     f[i][1] += fytmp;
     f[i][2] += fztmp;
-    if (STABLE) {
-      lub[3 * i] += fxtmp;
-      lub[3 * i + 1] += fytmp;
-      lub[3 * i + 2] += fztmp;
-    }
   }
 }
 
 /* ----------------------------------------------------------------------
-   stable mode: partners per atom (pairs inside gapcut), summed over ranks and sent to ghosts
+   stable mode: one coupled implicit step of all lubricated pairs (squeeze_implicit.h)
 ------------------------------------------------------------------------- */
 
-void PairSqueezePowerlaw::count_partners()
+bool PairSqueezePowerlaw::implicit_now() const
 {
-  const int nall = atom->nlocal + atom->nghost;
-  if (static_cast<int>(partners.size()) < nall) {
-    partners.resize(nall);
-    lubrication.resize(3 * static_cast<std::size_t>(nall));
-    accel.resize(3 * static_cast<std::size_t>(nall));
-  }
-  std::fill(partners.begin(), partners.begin() + nall, 0.0);
-  std::fill(lubrication.begin(), lubrication.begin() + 3 * nall, 0.0);
-  const double *const *const x = atom->x;
-  const double *const radius = atom->radius;
-  const int *const type = atom->type;
-  const int stride = atom_ntypes + 1;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *const jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double reach = radius[i] + radius[j] + params[type[i] * stride + type[j]].gapcut;
-      if (dx * dx + dy * dy + dz * dz > reach * reach) continue;
-      partners[i] += 1.0;
-      partners[j] += 1.0;
-    }
-  }
-  comm_data = CommData::PARTNERS;
-  if (force->newton_pair) squeeze_compat::reverse_comm(comm, this);
-  squeeze_compat::forward_comm(comm, this);
-}
-
-// Called by fix SQUEEZE_STABLE after every other force: the implicit correction of every pair.
-void PairSqueezePowerlaw::apply_stable_correction()
-{
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  double **f = atom->f;
-  // non-lubrication acceleration of the owned atoms, sent to the ghosts
-  for (int i = 0; i < nlocal; i++) {
-    const double m = mass_of(i);
-    for (int d = 0; d < 3; d++) accel[3 * i + d] = (f[i][d] - lubrication[3 * i + d]) / m;
-  }
-  comm_data = CommData::ACCEL;
-  squeeze_compat::forward_comm(comm, this);
-  // lubrication[] now collects the corrections (owned and ghost), summed to the owners
-  std::fill(lubrication.begin(), lubrication.begin() + 3 * nall, 0.0);
-  const bool newton = force->newton_pair != 0;
-#define SQUEEZE_STABLE_NEWTON(KIND, POW)            \
-  if (newton) stable_correction<KIND, POW, 1>();    \
-  else stable_correction<KIND, POW, 0>();
-  switch (kind) {
-    case FormKind::OCTAVE:
-      switch (pow_kind) {
-        case squeeze::PowKind::HALF: SQUEEZE_STABLE_NEWTON(FormKind::OCTAVE, squeeze::PowKind::HALF); break;
-        case squeeze::PowKind::ONE: SQUEEZE_STABLE_NEWTON(FormKind::OCTAVE, squeeze::PowKind::ONE); break;
-        case squeeze::PowKind::THREE_HALVES:
-          SQUEEZE_STABLE_NEWTON(FormKind::OCTAVE, squeeze::PowKind::THREE_HALVES);
-          break;
-        case squeeze::PowKind::GENERAL: SQUEEZE_STABLE_NEWTON(FormKind::OCTAVE, squeeze::PowKind::GENERAL); break;
-      }
-      break;
-    case FormKind::A5: SQUEEZE_STABLE_NEWTON(FormKind::A5, squeeze::PowKind::GENERAL); break;
-    case FormKind::A4: SQUEEZE_STABLE_NEWTON(FormKind::A4, squeeze::PowKind::GENERAL); break;
-    case FormKind::B3: SQUEEZE_STABLE_NEWTON(FormKind::B3, squeeze::PowKind::GENERAL); break;
-    case FormKind::EXACT: SQUEEZE_STABLE_NEWTON(FormKind::EXACT, squeeze::PowKind::GENERAL); break;
-  }
-#undef SQUEEZE_STABLE_NEWTON
-  if (newton) {
-    comm_data = CommData::LUBRICATION;
-    squeeze_compat::reverse_comm(comm, this);
-  }
-  for (int i = 0; i < nlocal; i++)
-    for (int d = 0; d < 3; d++) f[i][d] += lubrication[3 * i + d];
-}
-
-template <FormKind KIND, squeeze::PowKind POW, int NEWTON_PAIR> void PairSqueezePowerlaw::stable_correction()
-{
-  const double *const *const x = atom->x;
-  const double *const *const v = atom->v;
-  const double *const radius = atom->radius;
-  const int *const type = atom->type;
-  const int nlocal = atom->nlocal;
-  const int stride = atom_ntypes + 1;
-  const double dt = update->dt;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *const jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      double del[3], rsq = 0.0, dvdx = 0.0, a_rel = 0.0;
-      for (int d = 0; d < 3; d++) {
-        del[d] = x[i][d] - x[j][d];
-        rsq += del[d] * del[d];
-        dvdx += (v[i][d] - v[j][d]) * del[d];
-        a_rel += (accel[3 * i + d] - accel[3 * j + d]) * del[d];
-      }
-      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
-      const double reach = radius[i] + radius[j] + p.gapcut;
-      if (rsq > reach * reach) continue;
-      const double r = std::sqrt(rsq);
-      const double mi = mass_of(i), mj = mass_of(j);
-      // approach acceleration from everything but lubrication: -(a_i - a_j) . del / r
-      const double dfpair = squeeze::pair_stable_correction<KIND, POW>(
-          p, r, radius[i], radius[j], dvdx, -a_rel / r, pair_mass(i, j), mi * mj / (mi + mj), dt);
-      for (int d = 0; d < 3; d++) {
-        lubrication[3 * i + d] += dfpair * del[d];
-        if (NEWTON_PAIR || j < nlocal) lubrication[3 * j + d] -= dfpair * del[d];
-      }
-    }
-  }
+  return stable && update->whichflag == 1;
 }
 
 double PairSqueezePowerlaw::mass_of(int i) const
@@ -345,58 +224,251 @@ double PairSqueezePowerlaw::mass_of(int i) const
   return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
 }
 
-// m_eff of the stable mode, m_i m_j / (m_i z_j + m_j z_i): the reduced mass of the shares
-// m_i / z_i and m_j / z_j, so that z_i pairs on atom i never take more than its mass can give
-double PairSqueezePowerlaw::pair_mass(int i, int j) const
+namespace {
+// the solver's communication: pair-owned forward/reverse comm and MPI sums
+struct PairComm {
+  PairSqueezePowerlaw *pair;
+  MPI_Comm world;
+  bool newton;
+  void forward(double *data, int width) { pair->comm_array(data, width, true); }
+  void reverse(double *data, int width)
+  {
+    if (newton) pair->comm_array(data, width, false);    // newton off: no ghost terms made
+  }
+  void sum(double *data, int count) { MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world); }
+};
+}    // namespace
+
+void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
 {
-  const double mi = mass_of(i), mj = mass_of(j);
-  return mi * mj / (mi * partners[j] + mj * partners[i]);
+  comm_ptr = data;
+  comm_width = width;
+  if (forward) squeeze_compat::forward_comm(comm, this);
+  else squeeze_compat::reverse_comm(comm, this);
+  comm_ptr = nullptr;
 }
 
-// forward: partner counts (1 value) or accelerations (3); reverse: partner counts (1) or
-// lubrication forces / corrections (3)
 int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
 {
-  if (comm_data == CommData::PARTNERS) {
-    for (int k = 0; k < n; k++) buf[k] = partners[list_[k]];
-    return n;
-  }
+  const int w = comm_width;
   for (int k = 0; k < n; k++)
-    for (int d = 0; d < 3; d++) buf[3 * k + d] = accel[3 * list_[k] + d];
-  return 3 * n;
+    for (int c = 0; c < w; c++) buf[w * k + c] = comm_ptr[w * list_[k] + c];
+  return w * n;
 }
 
 void PairSqueezePowerlaw::unpack_forward_comm(int n, int first, double *buf)
 {
-  if (comm_data == CommData::PARTNERS) {
-    for (int k = 0; k < n; k++) partners[first + k] = buf[k];
-    return;
-  }
+  const int w = comm_width;
   for (int k = 0; k < n; k++)
-    for (int d = 0; d < 3; d++) accel[3 * (first + k) + d] = buf[3 * k + d];
+    for (int c = 0; c < w; c++) comm_ptr[w * (first + k) + c] = buf[w * k + c];
 }
 
 int PairSqueezePowerlaw::pack_reverse_comm(int n, int first, double *buf)
 {
-  if (comm_data == CommData::PARTNERS) {
-    for (int k = 0; k < n; k++) buf[k] = partners[first + k];
-    return n;
-  }
+  const int w = comm_width;
   for (int k = 0; k < n; k++)
-    for (int d = 0; d < 3; d++) buf[3 * k + d] = lubrication[3 * (first + k) + d];
-  return 3 * n;
+    for (int c = 0; c < w; c++) buf[w * k + c] = comm_ptr[w * (first + k) + c];
+  return w * n;
 }
 
 void PairSqueezePowerlaw::unpack_reverse_comm(int n, int *list_, double *buf)
 {
-  if (comm_data == CommData::PARTNERS) {
-    for (int k = 0; k < n; k++) partners[list_[k]] += buf[k];
-    return;
-  }
+  const int w = comm_width;
   for (int k = 0; k < n; k++)
-    for (int d = 0; d < 3; d++) lubrication[3 * list_[k] + d] += buf[3 * k + d];
+    for (int c = 0; c < w; c++) comm_ptr[w * list_[k] + c] += buf[w * k + c];
 }
 
+// Fixes that hold atoms in the solve (infinite mass): an atom outside every time-integration
+// fix's group does not move; fix move prescribes its atoms' motion; fix setforce and fix freeze
+// set the force of the components they name (their groups; a setforce region is not looked at).
+void PairSqueezePowerlaw::find_holding_fixes()
+{
+  integrate_groups = move_groups = 0;
+  set_groups.clear();
+  for (int k = 0; k < modify->nfix; k++) {
+    Fix *fix = modify->fix[k];
+    if (utils::strmatch(fix->style, "^move")) move_groups |= fix->groupbit;
+    else if (fix->time_integrate) integrate_groups |= fix->groupbit;
+    if (utils::strmatch(fix->style, "^freeze")) set_groups.emplace_back(fix->groupbit, 7);
+    const int comps = squeeze_compat::setforce_components(fix);
+    if (comps) set_groups.emplace_back(fix->groupbit, comps);
+  }
+}
+
+void PairSqueezePowerlaw::find_held_atoms()
+{
+  const int nlocal = atom->nlocal;
+  const int *const mask = atom->mask;
+  held.assign(nlocal, 0);
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & integrate_groups) || (mask[i] & move_groups)) held[i] = 8 | 7;
+    for (const auto &g : set_groups)
+      if (mask[i] & g.first) held[i] |= g.second;
+  }
+}
+
+// The solver's pairs from the neighbour list: frozen geometry, damper law, v* approach speed,
+// gap guard. No cap of vreg auto here: the implicit step needs none, and the cap, which depends
+// on dt, would bias the force; an explicit vreg is kept.
+template <FormKind KIND> void PairSqueezePowerlaw::build_implicit_pairs()
+{
+  const double *const *const x = atom->x;
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int stride = atom_ntypes + 1;
+  const bool newton = force->newton_pair != 0;
+  const double dt = update->dt;
+  ipairs.clear();
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *const jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      double del[3], rsq = 0.0;
+      for (int d = 0; d < 3; d++) {
+        del[d] = x[i][d] - x[j][d];
+        rsq += del[d] * del[d];
+      }
+      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
+      const double reach = radius[i] + radius[j] + p.gapcut;
+      if (rsq > reach * reach) continue;
+      squeeze::ImplicitPair q;
+      squeeze::PairGeometry geo;
+      const double r = std::sqrt(rsq);
+      const double A = squeeze::pair_damper_coefficient<KIND>(p, r, radius[i], radius[j], geo);
+      q.i = i;
+      q.j = j;
+      q.to_j = (newton || j < nlocal) ? 1 : 0;
+      q.weight = q.to_j ? 1.0 : 0.5;
+      for (int d = 0; d < 3; d++) q.e[d] = del[d] * geo.rinv;
+      q.law = squeeze::damper_law(A, p.n, p.vreg);
+      q.vstar = 0.0;
+      for (int d = 0; d < 3; d++) q.vstar -= (vstar[3 * i + d] - vstar[3 * j + d]) * q.e[d];
+      // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
+      const double mi = mass_of(i), mj = mass_of(j);
+      const bool hi = accel[4 * i + 3] != 0.0, hj = accel[4 * j + 3] != 0.0;
+      const double mu = hi ? mj : (hj ? mi : mi * mj / (mi + mj));
+      squeeze::implicit_guard(q, geo.gap, geo.floor, mu, dt);
+      ipairs.push_back(q);
+    }
+  }
+}
+
+// Called by fix SQUEEZE_STABLE after every other force (and at set-up): the new velocities of
+// the next drift solve one backward-Euler step of all pairs' dampers together; the lubrication
+// forces that produce them through the integrator go into f and the pair virial.
+void PairSqueezePowerlaw::stable_step()
+{
+  if (!implicit_now()) return;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const double dt = update->dt;
+  double **f = atom->f;
+  double **v = atom->v;
+  find_held_atoms();
+  // accelerations from everything but lubrication (compute() added none) and held flags of the
+  // owned atoms, sent to the ghosts; an atom that nothing moves keeps its velocity
+  accel.assign(4 * static_cast<std::size_t>(nall), 0.0);
+  for (int i = 0; i < nlocal; i++) {
+    const double m = mass_of(i);
+    const bool still = held[i] & 8;
+    for (int d = 0; d < 3; d++) accel[4 * i + d] = still ? 0.0 : f[i][d] / m;
+    accel[4 * i + 3] = (held[i] & 7) == 7 ? 1.0 : 0.0;
+  }
+  comm_array(accel.data(), 4, true);
+  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+  vstar.assign(n3, 0.0);
+  for (int i = 0; i < nall; i++)
+    for (int d = 0; d < 3; d++) vstar[3 * i + d] = v[i][d] + dt * accel[4 * i + d];
+  // masses per degree of freedom (0: held), the guess v(n-1/2) - v*, the pairs
+  mdt.assign(3 * static_cast<std::size_t>(nlocal), 0.0);
+  usol.assign(n3, 0.0);
+  for (int i = 0; i < nlocal; i++) {
+    const double m = mass_of(i);
+    for (int d = 0; d < 3; d++) {
+      const bool h = held[i] & (1 << d);
+      mdt[3 * i + d] = h ? 0.0 : m / dt;
+      usol[3 * i + d] = h ? 0.0 : -dt * accel[4 * i + d];
+    }
+  }
+  switch (kind) {
+    case FormKind::OCTAVE: build_implicit_pairs<FormKind::OCTAVE>(); break;
+    case FormKind::A5: build_implicit_pairs<FormKind::A5>(); break;
+    case FormKind::A4: build_implicit_pairs<FormKind::A4>(); break;
+    case FormKind::B3: build_implicit_pairs<FormKind::B3>(); break;
+    case FormKind::EXACT: build_implicit_pairs<FormKind::EXACT>(); break;
+  }
+
+  PairComm pc{this, world, force->newton_pair != 0};
+  squeeze::ImplicitSolver<PairComm> solver(ipairs, nlocal, nall, mdt.data(), pc);
+  squeeze::ImplicitSettings set;
+  set.tol = stable_tol;
+  set.max_newton = stable_iter;
+  const squeeze::ImplicitStats st = solver.solve(usol, set);
+  ++stat_solves;
+  stat_newton += st.newton;
+  stat_cg += st.cg;
+  stat_guard += st.guard_rounds > 0 ? 1 : 0;
+  stat_newton_max = MAX(stat_newton_max, st.newton);
+  stat_residual_max = MAX(stat_residual_max, st.residual);
+  if (!st.converged || st.guard_violations) {
+    ++stat_unconverged;
+    if (comm->me == 0 && warned_unconverged < 10)
+      error->warning(FLERR,
+                     "pair squeeze/powerlaw: stable step {} did not converge: relative residual {:.3g} "
+                     "after {} Newton iterations (stable_tol {:.3g}, stable_iter {}), {} pairs closing "
+                     "below half the gap floor; raise stable_iter or reduce the time step{}",
+                     update->ntimestep, st.residual, st.newton, stable_tol, stable_iter, st.guard_violations,
+                     warned_unconverged == 9 ? " (further warnings of this run suppressed)" : "");
+    ++warned_unconverged;
+  }
+
+  // the implicit pair forces into f (held components keep what their fix set) and the virial
+  fimpl.assign(n3, 0.0);
+  Pair *top = force->pair;
+  const bool vglobal = top->vflag_global != 0, vatom = top->vflag_atom != 0 && top->vatom;
+  for (const auto &q : ipairs) {
+    double fc[3];
+    for (int d = 0; d < 3; d++) {
+      fc[d] = q.force * q.e[d];
+      fimpl[3 * q.i + d] += fc[d];
+      if (q.to_j) fimpl[3 * q.j + d] -= fc[d];
+    }
+    if (vglobal || vatom) {
+      double del[3];
+      for (int d = 0; d < 3; d++) del[d] = atom->x[q.i][d] - atom->x[q.j][d];
+      const double w6[6] = {del[0] * fc[0], del[1] * fc[1], del[2] * fc[2],
+                            del[0] * fc[1], del[0] * fc[2], del[1] * fc[2]};
+      if (vglobal)
+        for (int c = 0; c < 6; c++) top->virial[c] += q.weight * w6[c];
+      if (vatom)
+        for (int c = 0; c < 6; c++) {
+          top->vatom[q.i][c] += 0.5 * w6[c];
+          if (q.to_j) top->vatom[q.j][c] += 0.5 * w6[c];
+        }
+    }
+  }
+  if (force->newton_pair) comm_array(fimpl.data(), 3, false);
+  for (int i = 0; i < nlocal; i++)
+    for (int d = 0; d < 3; d++)
+      if (!(held[i] & (1 << d)) || (held[i] & 8)) f[i][d] += fimpl[3 * i + d];
+}
+
+// The solver's iterations since the last report, with the stiffness log line
+void PairSqueezePowerlaw::report_solver()
+{
+  if (!stable || stat_solves == 0) return;
+  if (comm->me == 0)
+    utils::logmesg(lmp,
+                   "pair squeeze/powerlaw: step {}: stable mode: {} solves, Newton iterations {:.3g} per "
+                   "solve (max {}), CG iterations {:.3g} per solve, largest relative residual {:.3g}{}\n",
+                   update->ntimestep, stat_solves, double(stat_newton) / stat_solves, stat_newton_max,
+                   double(stat_cg) / stat_solves, stat_residual_max,
+                   stat_unconverged ? fmt::format(", {} not converged", stat_unconverged) : std::string());
+  stat_solves = stat_newton = stat_cg = stat_unconverged = stat_guard = 0;
+  stat_newton_max = 0;
+  stat_residual_max = 0.0;
+}
 /* ----------------------------------------------------------------------
    stiffness diagnostic: tau = m_eff / (dF/dV) with the pair's own reduced mass
 ------------------------------------------------------------------------- */
@@ -408,6 +480,8 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
   const double *const radius = atom->radius;
   const int *const type = atom->type;
   const int stride = atom_ntypes + 1;
+  // the law as this mode applies it: the stable mode has no vreg auto cap (see stable_step)
+  const bool capping = !implicit_now();
   double tau = INFINITY;
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -425,11 +499,12 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
       if (rsq > reach * reach) continue;
       squeeze::PairGeometry geo;
       const double mi = mass_of(i), mj = mass_of(j);
-      const double F = std::fabs(squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo,
-                                                           squeeze::stop_rate_for(p, mi, mj, update->dt)));
+      const double stop = capping ? squeeze::stop_rate_for(p, mi, mj, update->dt) : 0.0;
+      const double F = std::fabs(squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo, stop));
       const double speed = std::fabs(geo.vn);
       if (speed == 0.0) continue;
-      const double damping = squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
+      const double damping = geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
       tau = std::fmin(tau, squeeze::relaxation_time(mi * mj / (mi + mj), damping));
     }
   }
@@ -443,8 +518,9 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
 void PairSqueezePowerlaw::report_stiffness()
 {
   const double dt = update->dt;
-  pvector[0] = tau_min;
-  pvector[1] = dt / tau_min;
+  // compute pair sums pvector over the ranks: the (global) values on rank 0 only
+  pvector[0] = comm->me == 0 ? tau_min : 0.0;
+  pvector[1] = comm->me == 0 ? dt / tau_min : 0.0;
   const bool moved = !(tau_min <= 2.0 * tau_reported && tau_min >= 0.5 * tau_reported);
   if (comm->me == 0 && moved && std::isfinite(tau_min)) {
     utils::logmesg(lmp,
@@ -489,6 +565,8 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
   coeff_request.clear();
   form_given = false;
   stable = false;
+  stable_tol = 1e-10;
+  stable_iter = 50;
   check_every = 1000;
   kind = FormKind::OCTAVE;
   int iarg = 0;
@@ -511,6 +589,15 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
       if (value != "yes" && value != "no")
         error->all(FLERR, "pair_style squeeze/powerlaw: stable must be yes or no, got {}", value);
       stable = value == "yes";
+    } else if (key == "stable_tol") {
+      stable_tol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(stable_tol > 0.0 && stable_tol < 1.0))
+        error->all(FLERR, "pair_style squeeze/powerlaw: stable_tol must be in (0, 1), got {}", arg[iarg + 1]);
+    } else if (key == "stable_iter") {
+      stable_iter = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (stable_iter < 1)
+        error->all(FLERR, "pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got {}",
+                   arg[iarg + 1]);
     } else if (key == "check") {
       check_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (check_every < 0)
@@ -519,7 +606,7 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE, form NAME, "
-                 "stable yes/no or check N",
+                 "stable yes/no, stable_tol X, stable_iter N or check N",
                  key);
     }
     iarg += 2;
@@ -697,8 +784,15 @@ void PairSqueezePowerlaw::init_style()
   // stable mode: the internal fix goes last, so that its post_force() sees every other force
   if (modify->find_fix("SQUEEZE_STABLE") >= 0) modify->delete_fix("SQUEEZE_STABLE");
   if (stable) {
-    if (update->whichflag == 2) error->all(FLERR, "pair squeeze/powerlaw: stable yes is for dynamics, not minimization");
+    // minimisation: plain forces (compute() adds them; the fix acts in dynamics only)
+    if (utils::strmatch(update->integrate_style, "^respa"))
+      error->all(FLERR,
+                 "pair_style squeeze/powerlaw: stable yes cannot be combined with run_style {}: the "
+                 "implicit step needs every force of the step at once; use run_style verlet",
+                 update->integrate_style);
     modify->add_fix("SQUEEZE_STABLE all SQUEEZE_STABLE");
+    find_holding_fixes();
+    warned_unconverged = 0;
   }
 
   // a new run: report the stiffness at its set-up, warn again if needed
@@ -812,13 +906,15 @@ void PairSqueezePowerlaw::write_restart_settings(FILE *fp)
   fwrite(coeff_request.data(), sizeof(char), len, fp);
   fwrite(&given, sizeof(int), 1, fp);
   fwrite(&k, sizeof(int), 1, fp);
-  const int mode[2] = {stable ? 1 : 0, check_every};
-  fwrite(mode, sizeof(int), 2, fp);
+  const int mode[3] = {stable ? 1 : 0, check_every, stable_iter};
+  fwrite(mode, sizeof(int), 3, fp);
+  fwrite(&stable_tol, sizeof(double), 1, fp);
 }
 
 void PairSqueezePowerlaw::read_restart_settings(FILE *fp)
 {
-  int len = 0, given = 0, k = 0, mode[2] = {0, 1000};
+  int len = 0, given = 0, k = 0, mode[3] = {0, 1000, 50};
+  double tol = 1e-10;
   std::vector<char> buf;
   if (comm->me == 0) {
     utils::sfread(FLERR, &len, sizeof(int), 1, fp, nullptr, error);
@@ -826,11 +922,15 @@ void PairSqueezePowerlaw::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, buf.data(), sizeof(char), len, fp, nullptr, error);
     utils::sfread(FLERR, &given, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &k, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, mode, sizeof(int), 2, fp, nullptr, error);
+    utils::sfread(FLERR, mode, sizeof(int), 3, fp, nullptr, error);
+    utils::sfread(FLERR, &tol, sizeof(double), 1, fp, nullptr, error);
   }
-  MPI_Bcast(mode, 2, MPI_INT, 0, world);
+  MPI_Bcast(mode, 3, MPI_INT, 0, world);
+  MPI_Bcast(&tol, 1, MPI_DOUBLE, 0, world);
   stable = mode[0] != 0;
   check_every = mode[1];
+  stable_iter = mode[2];
+  stable_tol = tol;
   MPI_Bcast(&len, 1, MPI_INT, 0, world);
   buf.resize(len + 1, '\0');
   MPI_Bcast(buf.data(), len + 1, MPI_CHAR, 0, world);

@@ -16,10 +16,12 @@ PairStyle(squeeze/powerlaw,PairSqueezePowerlaw);
 
 #include "pair.h"
 #include "squeeze_coeffs.h"
+#include "squeeze_implicit.h"
 #include "squeeze_pair.h"
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -80,21 +82,34 @@ class PairSqueezePowerlaw : public Pair {
   std::string pair_coeff_line(int i, int j) const;
   void check_radii_against_cutoff();
   squeeze::PowKind pow_kind;    // x^n evaluation, chosen in init for the n values in use
-  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR, int STABLE> void eval();
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void eval();
 
-  // stable mode (pair_style ... stable yes): after all other forces, each pair's damper is taken
-  // implicitly with the non-lubrication acceleration of its two atoms (fix SQUEEZE_STABLE calls
-  // apply_stable_correction()); partners per atom inside gapcut give each pair its share
-  // m_i / z_i of every mass, so that no particle's corrections add up to an overshoot
+  // stable mode (pair_style ... stable yes): after all other forces, one coupled implicit step
+  // of all pairs' dampers (squeeze_implicit.h; fix SQUEEZE_STABLE calls stable_step()); in
+  // dynamics compute() then adds no lubrication force, stable_step() adds the implicit ones
   bool stable;
-  std::vector<double> partners;     // per atom, owned and ghost
-  std::vector<double> lubrication;  // per atom x 3: the plain squeeze force on it this step
-  std::vector<double> accel;        // per atom x 3: non-lubrication acceleration, then corrections
-  enum class CommData { PARTNERS, LUBRICATION, ACCEL } comm_data;
-  void count_partners();
-  double pair_mass(int i, int j) const;    // the pair's share of the masses
+  double stable_tol;     // relative residual of the solve
+  int stable_iter;       // Newton iterations per solve
+  bool implicit_now() const;    // stable yes and dynamics (minimisation: plain forces)
+  std::vector<double> accel;     // per atom x 4: non-lubrication acceleration, held flag
+  std::vector<double> vstar, mdt, usol, fimpl;    // per atom x 3 (mdt: owned)
+  std::vector<squeeze::ImplicitPair> ipairs;
+  std::vector<int> held;         // per owned atom: bits 0-2 force set by a fix, bit 3 not moved
+  // which fixes hold atoms, found at init: integrators' groups, fix move, setforce, freeze
+  int integrate_groups, move_groups;
+  std::vector<std::pair<int, int>> set_groups;    // (groupbit, components set)
+  void find_holding_fixes();
+  void find_held_atoms();
+  template <squeeze::FormKind KIND> void build_implicit_pairs();
+  // solver statistics since the last report
+  long stat_solves, stat_newton, stat_cg, stat_unconverged, stat_guard;
+  int stat_newton_max, warned_unconverged;
+  double stat_residual_max;
   double mass_of(int i) const;    // per-atom or per-type mass
-  template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEWTON_PAIR> void stable_correction();
+
+  // pair-owned communication of one per-atom array of comm_width doubles
+  double *comm_ptr;
+  int comm_width;
 
   // stiffness diagnostic: smallest pair relaxation time tau = m_eff / (dF/dV), at set-up and
   // every check_every steps (0: set-up only); pvector = {tau_min, dt / tau_min}
@@ -103,9 +118,11 @@ class PairSqueezePowerlaw : public Pair {
   double tau_min, tau_reported;
   template <squeeze::FormKind KIND> double smallest_relaxation_time();
   void report_stiffness();
+  void report_solver();
 
  public:
-  void apply_stable_correction();
+  void stable_step();
+  void comm_array(double *data, int width, bool forward);
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;

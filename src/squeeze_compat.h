@@ -24,6 +24,7 @@
 
 #include "comm.h"
 #include "fix.h"
+#include "fix_setforce.h"
 #include "lammps.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -86,6 +87,29 @@ inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
 #else
   comm->reverse_comm_pair(pair);
 #endif
+}
+
+/* Components (bit 0: x, 1: y, 2: z) whose force a fix setforce sets, 0 for any other fix: the
+   stable mode holds them in its solve. FixSetForce keeps its xstyle/ystyle/zstyle protected
+   (NONE = 0 in 2021 and in 2025/2026); a class derived from it may name them as pointers to
+   members of the base, which standard C++ then lets us apply to any FixSetForce. */
+struct SetForcePeek : LAMMPS_NS::FixSetForce {
+  static int components(LAMMPS_NS::Fix *fix)
+  {
+    auto *sf = dynamic_cast<LAMMPS_NS::FixSetForce *>(fix);
+    if (!sf) return 0;
+    int LAMMPS_NS::FixSetForce::*const styles[3] = {&SetForcePeek::xstyle, &SetForcePeek::ystyle,
+                                                     &SetForcePeek::zstyle};
+    int bits = 0;
+    for (int d = 0; d < 3; d++)
+      if (sf->*styles[d] != 0) bits |= 1 << d;
+    return bits;
+  }
+};
+
+inline int setforce_components(LAMMPS_NS::Fix *fix)
+{
+  return SetForcePeek::components(fix);
 }
 
 }    // namespace squeeze_compat

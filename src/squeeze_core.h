@@ -334,35 +334,8 @@ SQUEEZE_FUNCTION double damping_coefficient(double F, double speed, double n, do
 // Relaxation time of the pair's relative normal motion, tau = m_eff / (dF/dV)
 SQUEEZE_FUNCTION double relaxation_time(double m_eff, double damping) { return m_eff / damping; }
 
-// Stable mode: the pair's damper taken implicitly (backward Euler) over the step, with the rest
-// of the pair's approach acceleration a_ext (loads, contacts, gravity: everything but
-// lubrication) held over the step. With the secant damping gamma = F / V0 of the plain force F at
-// approach speed V0, the approach speed of the next drift is
-//     V1 = (V0 + dt a_ext) / (1 + z),   z = gamma dt / m,
-// and the force gamma V1 replaces F. It is unconditionally stable and dissipative for any z,
-// never reverses a free approach (V1 = V0 / (1 + z)), keeps the exact terminal speed under a
-// steady load (V1 = V0 = a_ext m / gamma), and differs from F by O(z) only in transients:
-// the plain force when dt << tau. m: the pair's share of the masses (see the pair style).
-SQUEEZE_FUNCTION double implicit_squeeze_force(double F, double V0, double a_ext, double m, double dt)
-{
-  if (V0 == 0.0 || F == 0.0) return F;
-  const double gamma = F / V0;
-  return gamma * (V0 + dt * a_ext) / (1.0 + gamma * dt / m);
-}
-
-// Gap guard of the stable mode: for an approaching pair with gap > keep, the smallest repulsion
-// at least F that keeps the gap after the next drift, gap - dt V1 with
-// V1 = V0 + dt (a_ext - F / m_red), at or above keep. It only slows the approach down (V1 >= 0
-// stays), so it adds no kinetic energy. m_red: the pair's reduced mass.
-SQUEEZE_FUNCTION double gap_guard_force(double F, double V0, double a_ext, double gap, double keep,
-                                        double m_red, double dt)
-{
-  if (!(gap > keep)) return F;
-  const double v_free = V0 + dt * a_ext;    // approach speed without the pair's force
-  const double v_max = (gap - keep) / dt;
-  const double need = m_red * (v_free - v_max) / dt;
-  return need > F ? need : F;
-}
+// The stable mode (pair_style ... stable yes) takes all pairs' dampers implicitly in one coupled
+// step: squeeze_implicit.h.
 
 }    // namespace squeeze
 

@@ -16,9 +16,9 @@
      V   = -(dv . del) / r                      approach speed, > 0 when the gap closes
      |F| = squeeze_force(prefactor, f(n, c), |V|, vreg, n, B, s0),  c = B^2 / (R s0)
    The force on i is F_i = fpair * del with fpair = sign(V) |F| / r: repulsive on approach,
-   attractive on separation, zero at V = 0; F_j = -F_i exactly. The stable mode corrects F after
-   all other forces are known (pair_stable_correction; squeeze_core.h, "Stiffness and stable time
-   integration").
+   attractive on separation, zero at V = 0; F_j = -F_i exactly. The stable mode replaces F by one
+   coupled implicit step over all pairs once all other forces are known (squeeze_implicit.h; its
+   per-pair input: pair_damper_coefficient).
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_PAIR_H
@@ -71,6 +71,7 @@ struct PairGeometry {
   double vn = 0.0;       // approach speed, > 0 when the gap closes
   double gap = 0.0;      // surface gap r - R1 - R2 (negative on overlap)
   double floor = 0.0;    // gaps are evaluated at no less than this: max(smin, SMIN_FLOOR R)
+  int capped = 0;        // 1: vreg auto capped the force at stop_rate |V| (the linear law)
 };
 
 // Signed force magnitude (> 0 repulsive: on approach) for a pair already known to be inside
@@ -99,7 +100,11 @@ SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, d
   const double f = pair_film_integral<KIND>(p.form, (B * inv_s0) * (B / R));
   const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
   double F = squeeze_force<P>(p.prefactor, f, speed, p.vreg, p.n, B, s0);
-  if (p.vreg_auto && stop_rate > 0.0 && F > stop_rate * speed) F = stop_rate * speed;
+  geo.capped = 0;
+  if (p.vreg_auto && stop_rate > 0.0 && F > stop_rate * speed) {
+    F = stop_rate * speed;
+    geo.capped = 1;
+  }
   return geo.vn > 0.0 ? F : -F;
 }
 
@@ -118,21 +123,21 @@ SQUEEZE_FUNCTION double stop_rate_for(const PairParams &p, double mi, double mj,
   return p.vreg_auto ? mi * mj / ((mi + mj) * dt) : 0.0;
 }
 
-// Stable mode, once all other forces are known: the change of fpair that turns the plain force
-// into the implicit one (implicit_squeeze_force), raised by the gap guard while the gap is above
-// the floor so that no step jumps from above the floor to below half of it. a_ext: the pair's
-// approach acceleration from everything but lubrication; m_share: the pair's share of the
-// masses (m_i/z_i, m_j/z_j reduced); m_red: its reduced mass. Below the floor and on overlap the
-// contact model decides.
-template <FormKind KIND, PowKind P = PowKind::GENERAL>
-SQUEEZE_FUNCTION double pair_stable_correction(const PairParams &p, double r, double radi, double radj, double dvdx,
-                                               double a_ext, double m_share, double m_red, double dt)
+// Stable mode (squeeze_implicit.h): the pair's damper at its frozen gap, F = A |V|^n above vreg.
+// A is the force at unit approach speed of the plain power law; geo gets the geometry.
+template <FormKind KIND>
+SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, double radi, double radj,
+                                                PairGeometry &geo)
 {
-  PairGeometry geo;
-  const double F = pair_force<KIND, P>(p, r, radi, radj, dvdx, geo, p.vreg_auto ? m_red / dt : 0.0);
-  double Fs = implicit_squeeze_force(F, geo.vn, a_ext, m_share, dt);
-  if (geo.gap > geo.floor) Fs = gap_guard_force(Fs, geo.vn, a_ext, geo.gap, 0.5 * geo.floor, m_red, dt);
-  return (Fs - F) * geo.rinv;
+  geo.rinv = 1.0 / r;
+  geo.vn = 0.0;
+  const double R = effective_radius(radi, radj);
+  geo.gap = r - (radi + radj);
+  geo.floor = p.smin > SMIN_FLOOR * R ? p.smin : SMIN_FLOOR * R;
+  const double s0 = geo.gap > geo.floor ? geo.gap : geo.floor;
+  const double B = p.film_abs + p.film_rel * R;
+  const double f = pair_film_integral<KIND>(p.form, (B / s0) * (B / R));
+  return squeeze_force<PowKind::GENERAL>(p.prefactor, f, 1.0, 0.0, p.n, B, s0);
 }
 
 }    // namespace squeeze

@@ -4,6 +4,7 @@
    nvcc is found; there is no GPU needed, nothing is launched.
    SPDX-License-Identifier: GPL-2.0-or-later */
 #define KOKKOS_INLINE_FUNCTION __host__ __device__ inline
+#include "squeeze_implicit.h"
 #include "squeeze_pair.h"
 
 __global__ void pair_forces(const squeeze::PairParams *p, const double *r, double *out, int n)
@@ -17,6 +18,9 @@ __global__ void pair_forces(const squeeze::PairParams *p, const double *r, doubl
   out[i] += squeeze::pair_fpair<FormKind::A5, PowKind::ONE>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
   out[i] += squeeze::pair_fpair<FormKind::A4, PowKind::THREE_HALVES>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
   out[i] += squeeze::pair_fpair<FormKind::B3, PowKind::GENERAL>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
-  out[i] += squeeze::pair_stable_correction<FormKind::OCTAVE>(*p, r[i], 1.0, 0.8, -0.1 * r[i], 0.3, 0.2, 0.4, 1e-3);
+  squeeze::PairGeometry geo;
+  const squeeze::DamperLaw law =
+      squeeze::damper_law(squeeze::pair_damper_coefficient<FormKind::OCTAVE>(*p, r[i], 1.0, 0.8, geo), p->n, p->vreg);
+  out[i] += squeeze::damper_force(law, 0.1) + squeeze::damper_slope(law, 0.1) + squeeze::damper_potential(law, 0.1);
   out[i] += squeeze::octave_far_field(p->form, 1e15 * r[i]);
 }

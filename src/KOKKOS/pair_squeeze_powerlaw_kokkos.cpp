@@ -298,7 +298,8 @@ double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
           const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
           if (speed == 0.0) continue;
           if (F < 0.0) F = -F;
-          const double damping = squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+          // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
+          const double damping = geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
           const double t = squeeze::relaxation_time(mass[i] * mass[j] / (mass[i] + mass[j]), damping);
           if (t < lmin) lmin = t;
         }
