@@ -47,6 +47,13 @@ add_test(NAME SqueezeMpiRanks
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.cmake)
 set_tests_properties(SqueezeMpiRanks PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${PROJECT_SOURCE_DIR}/potentials")
 
+# stable yes on 1, 2 and 4 ranks (issue 9): trajectories to the solver tolerance, tau_min equal
+add_test(NAME SqueezeMpiStable
+         COMMAND ${CMAKE_COMMAND} -DLMP=$<TARGET_FILE:lmp> -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                 -DDECK=${CMAKE_CURRENT_SOURCE_DIR}/in.mpi-stable -DWORK=${CMAKE_BINARY_DIR}/mpi-stable
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_stable.cmake)
+set_tests_properties(SqueezeMpiStable PROPERTIES ENVIRONMENT "LAMMPS_POTENTIALS=${PROJECT_SOURCE_DIR}/potentials")
+
 # ---- squeeze/powerlaw/kk (issue 5): YAML cases with the kk suffix, suspension deck ------------
 if(SQUEEZE_KOKKOS)
   add_subdirectory(kokkos)

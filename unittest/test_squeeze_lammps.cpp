@@ -400,6 +400,36 @@ TEST(Errors, InitStyle)
   EXPECT_THAT(error_of(setup, {"run 0"}), HasSubstr("add 'comm_modify vel yes'"));
 }
 
+TEST(Errors, StableMode)
+{
+  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw stable yes stable_tol -1"}),
+              HasSubstr("pair_style squeeze/powerlaw: stable_tol must be in (0, 1), got -1"));
+  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw stable yes stable_iter 0"}),
+              HasSubstr("pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got 0"));
+  auto setup = SPHERES;
+  setup.push_back("pair_style squeeze/powerlaw stable yes");
+  setup.push_back("pair_coeff * * 1 0.5 0.3");
+  setup.push_back("fix step all nve");
+  EXPECT_THAT(error_of(setup, {"run_style respa 2 2", "run 0"}),
+              HasSubstr("stable yes cannot be combined with run_style respa"));
+}
+
+// Minimisation with stable yes: the plain forces (the implicit step is a step of dynamics)
+TEST(StableMode, MinimizationUsesThePlainForce)
+{
+  auto force_of = [](const std::string &style, const std::string &how) {
+    Lammps l;
+    l.cmds(SPHERES);
+    l.cmds({"set atom 1 vx 0.3", "pair_style squeeze/powerlaw " + style, "pair_coeff * * 1 1.0 0.3",
+            "timestep 0.01", how});
+    return l.lmp->atom->f[0][0];    // one rank: atom 1 is the first
+  };
+  const double plain = force_of("", "run 0");
+  ASSERT_NE(plain, 0.0);
+  EXPECT_EQ(force_of("stable yes", "minimize 0 0 0 0"), plain);
+  EXPECT_EQ(force_of("", "minimize 0 0 0 0"), plain);
+}
+
 // fix adapt of K: the force scales with K (reinit -> init_one recomputes the prefactor)
 TEST(Adapt, ExtractK)
 {

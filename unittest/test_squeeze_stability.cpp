@@ -20,9 +20,11 @@
 #include "library.h"
 #include "modify.h"
 #include "pair.h"
+#include "update.h"
 
 #include "squeeze_coeffs.h"
 #include "squeeze_pair.h"
+#include "nbody_run.h"
 #include "two_sphere_run.h"
 
 #include "gtest/gtest.h"
@@ -373,6 +375,189 @@ TEST(Diagnostic, KokkosStyleReportsTheSameTauMin)
   const double cpu = tau_of(false), kk = tau_of(true);
   EXPECT_TRUE(std::isfinite(cpu));
   EXPECT_NEAR(kk, cpu, 1e-14 * cpu);
+}
+
+/* ----------------------------------------------------------------------
+   Many spheres, `stable yes` (issue 9): chains of 3 and 7 spheres and a 19-sphere cluster under
+   random loads against RK4 of the same N-body ODE (tests/nbody_ode.h), from rest and from the
+   quasi-static state, n = 0.5, 1, 1.5, dt from 0.1 tau to 1000 tau
+------------------------------------------------------------------------- */
+
+namespace {
+double tau_of(const squeeze_test::Spheres &s)
+{
+  std::vector<double> a;
+  double tau = INFINITY;
+  s.accelerations(s.x, s.v, a, &tau);
+  return tau;
+}
+
+// the state the loads drive the spheres into once the start-up transient has decayed: RK4 from
+// rest over 40 relaxation times
+squeeze_test::Spheres quasi_static(squeeze_test::Spheres s)
+{
+  s.advance(1e-6, 0.05, 1e-7);
+  double t = 0.0;
+  for (int k = 0; k < 40; k++) {
+    const double tau = tau_of(s);
+    s.advance(2 * tau, 0.05, INFINITY);
+    t += 2 * tau;
+    if (t > 40 * tau) break;
+  }
+  return s;
+}
+
+squeeze_test::Spheres make_shape(int shape, double K, double n)
+{
+  auto s = shape == 2 ? squeeze_test::make_cluster(0.1, K, n, 0.3, 5)
+                      : squeeze_test::make_chain(shape == 0 ? 3 : 7, 0.1, K, n, 0.3, 17 + shape);
+  s.form = octave_form(n);
+  s.gapcut = 0.3;
+  return s;
+}
+
+double momentum_ratio(const squeeze_test::Spheres &s, const std::vector<double> &v)
+{
+  double P[3] = {0, 0, 0}, scale = 0;
+  for (int i = 0; i < s.count(); i++)
+    for (int c = 0; c < 3; c++) {
+      P[c] += s.mass[i] * v[3 * i + c];
+      scale += s.mass[i] * std::fabs(v[3 * i + c]);
+    }
+  return scale > 0 ? std::sqrt(P[0] * P[0] + P[1] * P[1] + P[2] * P[2]) / scale : 0.0;
+}
+}    // namespace
+
+class NBodyStable : public ::testing::TestWithParam<int> {};
+
+TEST_P(NBodyStable, GapErrorAgainstRK4)
+{
+  const int shape = GetParam();
+  const char *name[] = {"chain 3", "chain 7", "cluster 19"};
+  // K = 1 (the issue's chain) for dt <= 10 tau over 40 tau; K = 100 for dt = 100 and 1000 tau
+  // over 2e4 tau (the gaps close by about a third)
+  struct Regime {
+    double K, span;
+    std::vector<double> ratios;
+  };
+  const Regime regimes[] = {{1.0, 40.0, {0.1, 1.0, 10.0}}, {100.0, 2e4, {100.0, 1000.0}}};
+  for (double n : {0.5, 1.0, 1.5})
+    for (const auto &rg : regimes)
+      for (int start = 0; start < 2; start++) {
+        auto s0 = make_shape(shape, rg.K, n);
+        const auto pairs = s0.close_pairs(0.2);
+        const auto qs = quasi_static(s0);
+        const double tau = tau_of(qs);
+        if (start == 1) s0 = qs;
+        for (double ratio : rg.ratios) {
+          const double dt = ratio * tau;
+          const int chunks = 4;
+          const long chunk = std::max(1L, std::lround(rg.span / ratio / chunks));
+          // reference at the same sample times
+          auto ref = s0;
+          std::vector<std::vector<double>> want;
+          for (int c = 0; c < chunks; c++) {
+            ref.advance(chunk * dt, 0.1, INFINITY);
+            want.push_back(ref.gaps(pairs));
+          }
+          const auto got = squeeze_test::run_nbody(s0, dt, chunk, chunks, pairs, "stable yes stable_tol 1e-12");
+          ASSERT_FALSE(got.failed) << got.what;
+          double err = 0.0;
+          for (int c = 0; c < chunks; c++)
+            for (std::size_t k = 0; k < pairs.size() / 2; k++)
+              err = std::fmax(err, std::fabs(got.gaps[c][k] - want[c][k]));
+          const double mom = momentum_ratio(s0, got.v);
+          std::printf("nbody %-10s n = %.1f K = %-3g start %-12s dt/tau = %-6g: max gap error %.2e, min gap "
+                      "%.4f, |P| / sum m|v| %.1e\n",
+                      name[shape], n, rg.K, start ? "quasi-static" : "rest", ratio, err, got.min_gap, mom);
+          EXPECT_GT(got.min_gap, 0.0);
+          EXPECT_LE(mom, 1e-12);
+          // about 1e-4 per unit of dt / tau (backward Euler's first-order error), with room
+          EXPECT_LE(err, std::fmax(1e-3 * ratio, 2e-4) * (start ? 1.0 : 3.0))
+              << name[shape] << " n=" << n << " dt/tau=" << ratio;
+        }
+      }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, NBodyStable, ::testing::Values(0, 1, 2));
+
+TEST(NBodyStableEnergy, LubricationNeverRaisesTheKineticEnergy)
+{
+  // the power of the lubrication forces at the velocity they produce, every step: <= 0
+  for (double n : {0.5, 1.0, 1.5}) {
+    auto s = make_shape(1, 100.0, n);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (auto &v : s.v) v = 1e-2 * U(rng);
+    const double tau = tau_of(quasi_static(s));
+    const auto got = squeeze_test::run_nbody(s, 100 * tau, 50, 2, s.close_pairs(0.2), "stable yes", true);
+    ASSERT_FALSE(got.failed) << got.what;
+    std::printf("chain 7 n = %.1f dt = 100 tau: largest lubrication power / sum |F v| = %.2e\n", n, got.max_power);
+    EXPECT_LE(got.max_power, 1e-9) << "n=" << n;
+  }
+}
+
+TEST(NBodyStableHeld, FrozenFloorStaysPut)
+{
+  // a floor of 9 spheres with a sphere pushed onto each, at a step far above tau: the floor does
+  // not move, whether it is outside every integrator, or integrated and held by fix setforce
+  // 0 0 0 or fix freeze
+  for (int way = 0; way < 3; way++) {
+    squeeze_test::Spheres s;
+    s.K = 1.0;
+    s.n = 1.0;
+    s.form = octave_form(1.0);
+    s.gapcut = 0.3;
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) s.add(1.2 * i, 1.2 * j, 0.0, 1.0, 1.0);
+    for (int i = 0; i < 3; i++)
+      for (int j = 0; j < 3; j++) {
+        s.add(1.2 * i + 0.05, 1.2 * j, 1.1, 1.0, 1.0);
+        s.load[3 * (s.count() - 1) + 2] = -1.0;
+      }
+    std::vector<std::string> extra;
+    if (way == 0)
+      for (int k = 0; k < 9; k++) s.held[k] = 1;    // outside fix nve
+    else
+      extra = {"group floor id 1:9", way == 1 ? "fix hold floor setforce 0.0 0.0 0.0" : "fix hold floor freeze"};
+    const auto pairs = s.close_pairs(0.2);
+    const double tau = tau_of(quasi_static(s));
+    const auto got = squeeze_test::run_nbody(s, 50 * tau, 10, 2, pairs, "stable yes", false, extra);
+    ASSERT_FALSE(got.failed) << got.what;
+    for (int k = 0; k < 27; k++) EXPECT_EQ(got.x[k], s.x[k]) << "way " << way << " floor coordinate " << k;
+    for (int k = 9; k < 18; k++) EXPECT_LT(got.x[3 * k + 2], s.x[3 * k + 2]) << "way " << way;    // pushed down
+    EXPECT_GT(got.min_gap, 0.0);
+  }
+}
+
+TEST(NBodyStableVirial, SteadyLoadVirialIsTheCarriedLoad)
+{
+  // a chain of 3 pushed together by unit loads on its ends, on its quasi-static state: each pair
+  // carries the load, so the pair virial W_xx = sum over pairs of r F = (r_12 + r_23) * 1, and
+  // compute stress/atom sums to -W_xx; the same with the plain mode at a resolved step
+  for (double n : {0.5, 1.0, 1.5}) {
+    auto s = squeeze_test::make_chain(3, 0.1, 1.0, n, 0.0, 1);
+    s.form = octave_form(n);
+    s = quasi_static(s);
+    const double tau = tau_of(s);
+    for (const std::string mode : {"stable yes", ""}) {
+      const double dt = mode.empty() ? 0.05 * tau : 10 * tau;
+      const long steps = mode.empty() ? 200 : 1;
+      std::vector<double> w(2, 0.0);
+      const auto got = squeeze_test::run_nbody(
+          s, dt, steps, 1, {0, 1, 1, 2}, mode, false,
+          {"compute pr all pressure NULL virial", "compute sa all stress/atom NULL pair",
+           "compute ssum all reduce sum c_sa[1]", "thermo_style custom step c_pr c_ssum"},
+          &w);
+      ASSERT_FALSE(got.failed) << got.what;
+      const double r12 = got.x[3] - got.x[0], r23 = got.x[6] - got.x[3];
+      const double want = r12 + r23;
+      std::printf("virial n = %.1f %-10s: W_xx = %.8f, carried loads sum r F = %.8f, -sum stress/atom = %.8f\n",
+                  n, mode.empty() ? "plain" : "stable", w[0], want, -w[1]);
+      EXPECT_NEAR(w[0], want, 2e-3 * want) << mode;
+      EXPECT_NEAR(-w[1], w[0], 1e-10 * want) << mode;
+    }
+  }
 }
 
 int main(int argc, char **argv)
