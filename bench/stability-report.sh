@@ -38,3 +38,30 @@ do for [n in "0.50 1.00 1.50"] {
 unset multiplot
 GP
 echo "wrote $csv and doc/stability-report.png"
+
+# Many spheres (issue 9): stiff chains' gap error against dt/tau for LAMMPS stable yes and the
+# serial backward-Euler reference, and the cost of a stable step: doc/nbody-report.{csv,png}
+nb=doc/nbody-report.csv
+LAMMPS_POTENTIALS=$PWD/potentials "$build/squeeze-nbody-report" $quick | tee "$nb"
+for N in 3 7; do for n in 0.5 1.0 1.5; do
+  awk -F, -v N=$N -v n=$n '$1==N && $2==n {e=$5; if (e=="inf" || e>1) e=1; print $3, e, $6, $8}' "$nb" > "build/nb_${N}_${n}.dat"
+done; done
+gnuplot <<GP
+set terminal pngcairo size 1200,500 font ",11"
+set output 'doc/nbody-report.png'
+set multiplot layout 1,2 title "Stiff chains (K = 100, unit loads, quasi-static start): stable yes against RK4 over 2e4 tau"
+set logscale xy
+set grid
+set format y "10^{%L}"
+set key top left font ",9"
+set xlabel "dt / tau"
+set ylabel "max gap error (d = 1)"
+set title "LAMMPS stable yes (points) and serial backward Euler (lines)"
+plot for [N in "3 7"] for [n in "1.0 1.5"] sprintf("build/nb_%s_%s.dat", N, n) u 1:2 w p pt 7 title sprintf("%s spheres, n = %s", N, n), \
+     for [N in "3 7"] for [n in "1.0 1.5"] sprintf("build/nb_%s_%s.dat", N, n) u 1:3 w l notitle
+set xlabel "LAMMPS wall time [s]"
+set title "error against wall time"
+plot for [N in "3 7"] for [n in "1.0 1.5"] sprintf("build/nb_%s_%s.dat", N, n) u 4:2 w lp title sprintf("%s spheres, n = %s", N, n)
+unset multiplot
+GP
+echo "wrote $nb and doc/nbody-report.png"

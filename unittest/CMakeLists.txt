@@ -74,3 +74,10 @@ target_include_directories(squeeze-stability-report PRIVATE ${SQUEEZE_LAMMPS_DIR
                                                             ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(squeeze-stability-report PRIVATE lammps MPI::MPI_CXX)
 target_compile_definitions(squeeze-stability-report PRIVATE SQUEEZE_POTENTIALS_DIR="${PROJECT_SOURCE_DIR}/potentials")
+
+# the N-body goals of the stable mode (issue 9): stiff chains' gap error, stable step cost
+add_executable(squeeze-nbody-report ${PROJECT_SOURCE_DIR}/bench/squeeze_nbody_report.cpp)
+target_include_directories(squeeze-nbody-report PRIVATE ${SQUEEZE_LAMMPS_DIR}/src ${PROJECT_SOURCE_DIR}/src
+                                                        ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(squeeze-nbody-report PRIVATE lammps MPI::MPI_CXX)
+target_compile_definitions(squeeze-nbody-report PRIVATE SQUEEZE_POTENTIALS_DIR="${PROJECT_SOURCE_DIR}/potentials")
