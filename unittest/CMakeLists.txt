@@ -61,6 +61,13 @@ add_test(NAME SqueezeMpiRanks
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.cmake)
 set_tests_properties(SqueezeMpiRanks PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
 
+# stable yes on 1, 2 and 4 ranks (issue 9): trajectories to the solver tolerance, tau_min equal
+add_test(NAME SqueezeMpiStable
+         COMMAND ${CMAKE_COMMAND} -DLMP=${SQUEEZE_LMP_EXE} -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+                 -DDECK=${CMAKE_CURRENT_SOURCE_DIR}/in.mpi-stable -DWORK=${CMAKE_BINARY_DIR}/mpi-stable
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_stable.cmake)
+set_tests_properties(SqueezeMpiStable PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
+
 # ---- squeeze/powerlaw/kk (issue 5): YAML cases with the kk suffix, suspension deck ------------
 if(SQUEEZE_HAS_KOKKOS)
   add_subdirectory(kokkos)
@@ -112,3 +119,10 @@ set_tests_properties(SqueezeDocCommands PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_E
 add_test(NAME ExampleTwoSpheres COMMAND bash ${PROJECT_SOURCE_DIR}/examples/two-spheres/run.sh ${SQUEEZE_LMP_EXE})
 set_tests_properties(ExampleTwoSpheres PROPERTIES ENVIRONMENT
                      "${SQUEEZE_TEST_ENV};WORK=${CMAKE_BINARY_DIR}/examples/two-spheres")
+
+# the N-body goals of the stable mode (issue 9): stiff chains' gap error, stable step cost
+add_executable(squeeze-nbody-report ${PROJECT_SOURCE_DIR}/bench/squeeze_nbody_report.cpp)
+target_include_directories(squeeze-nbody-report PRIVATE ${SQUEEZE_LAMMPS_HEADERS} ${PROJECT_SOURCE_DIR}/src
+                                                        ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(squeeze-nbody-report PRIVATE ${SQUEEZE_LAMMPS_LIB} MPI::MPI_CXX)
+target_compile_definitions(squeeze-nbody-report PRIVATE SQUEEZE_POTENTIALS_DIR="${PROJECT_SOURCE_DIR}/potentials")

@@ -240,6 +240,14 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(
   }
 }
 
+// Reduction functors join partial results; Kokkos 3 calls join() on volatile references,
+// Kokkos 4 (LAMMPS 2025) on plain ones.
+#if KOKKOS_VERSION < 40000
+#define SQUEEZE_KK_JOIN_ARGS(T, a, b) volatile T &a, const volatile T &b
+#else
+#define SQUEEZE_KK_JOIN_ARGS(T, a, b) T &a, const T &b
+#endif
+
 // tau = m_eff / (dF/dV) per pair inside gapcut: the CPU class's smallest_relaxation_time() with
 // the same core functions, run where the data lives. A functor, not a lambda: nvcc refuses
 // extended lambdas in protected member functions.
@@ -258,7 +266,7 @@ template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
   double dt;
 
   KOKKOS_INLINE_FUNCTION void init(double &tau) const { tau = INFINITY; }
-  KOKKOS_INLINE_FUNCTION void join(double &tau, const double &other) const
+  KOKKOS_INLINE_FUNCTION void join(SQUEEZE_KK_JOIN_ARGS(double, tau, other)) const
   {
     if (other < tau) tau = other;
   }
@@ -282,8 +290,11 @@ template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
       const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
       if (speed == 0.0) continue;
       if (F < 0.0) F = -F;
-      const double damping = squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
-      const double t = squeeze::relaxation_time(rmass[i] * rmass[j] / (rmass[i] + rmass[j]), damping);
+      // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
+      const double damping =
+          geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      const double t =
+          squeeze::relaxation_time(rmass[i] * rmass[j] / (rmass[i] + rmass[j]), damping);
       if (t < tau) tau = t;
     }
   }
@@ -314,69 +325,82 @@ double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
   return all;
 }
 
-// count, smallest and largest c of the pair evaluations outside [c_lo, c_hi]; three reductions
-// (Sum, Min, Max) over one device function, paid only by decks with a paper form
+// count, smallest and largest c of the pair evaluations outside [c_lo, c_hi], in one reduction
+// (paid only by decks with a paper form); a functor for the same reason as above
+namespace {
+struct SqueezeOutsideTally {
+  double count, cmin, cmax;
+};
+
+template <class DeviceType, FormKind KIND> struct SqueezeOutsideRange {
+  typedef DeviceType device_type;
+  typedef SqueezeOutsideTally value_type;
+  typedef ArrayTypes<DeviceType> AT;
+  typename AT::t_neighbors_2d d_neighbors;
+  typename AT::t_int_1d_randomread d_ilist, d_numneigh;
+  typename AT::t_x_array_randomread x;
+  typename AT::t_v_array_randomread v;
+  typename AT::t_float_1d_randomread radius;
+  typename AT::t_int_1d_randomread type;
+  typename SqueezeParamsDual<DeviceType>::t_dev_const params;
+
+  KOKKOS_INLINE_FUNCTION void init(value_type &t) const
+  {
+    t.count = 0.0;
+    t.cmin = INFINITY;
+    t.cmax = 0.0;
+  }
+  KOKKOS_INLINE_FUNCTION void join(SQUEEZE_KK_JOIN_ARGS(value_type, t, other)) const
+  {
+    t.count += other.count;
+    if (other.cmin < t.cmin) t.cmin = other.cmin;
+    if (other.cmax > t.cmax) t.cmax = other.cmax;
+  }
+  KOKKOS_INLINE_FUNCTION void operator()(const int ii, value_type &t) const
+  {
+    const int i = d_ilist[ii];
+    for (int jj = 0; jj < d_numneigh[i]; jj++) {
+      const int j = d_neighbors(i, jj) & NEIGHMASK;
+      double rsq = 0.0, dvdx = 0.0;
+      for (int d = 0; d < 3; d++) {
+        const double del = x(i, d) - x(j, d);
+        rsq += del * del;
+        dvdx += (v(i, d) - v(j, d)) * del;
+      }
+      const squeeze::PairParams &p = params(type[i], type[j]);
+      const double reach = radius[i] + radius[j] + p.gapcut;
+      if (rsq > reach * reach) continue;
+      squeeze::PairGeometry geo;
+      squeeze::pair_force<KIND>(p, sqrt(rsq), radius[i], radius[j], dvdx, geo);
+      if (!(geo.c < p.form.c_lo || geo.c > p.form.c_hi)) continue;
+      t.count += 1.0;
+      if (geo.c < t.cmin) t.cmin = geo.c;
+      if (geo.c > t.cmax) t.cmax = geo.c;
+    }
+  }
+};
+}    // namespace
+
 template <class DeviceType>
 template <FormKind KIND>
 void PairSqueezePowerlawKokkos<DeviceType>::count_outside_range_kk(double &count, double &cmin,
                                                                    double &cmax)
 {
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
-  const auto d_neighbors = k_list->d_neighbors;
-  const auto d_ilist = k_list->d_ilist;
-  const auto d_numneigh = k_list->d_numneigh;
-  const auto xx = x;
-  const auto vv = v;
-  const auto rad = radius;
-  const auto tt = type;
-  const auto par = k_params.template view<DeviceType>();
-  // c of pair (ii, jj) where it is outside the range, else 0
-  const auto outside_c = KOKKOS_LAMBDA(const int i, const int jj)->double
-  {
-    const int j = d_neighbors(i, jj) & NEIGHMASK;
-    double rsq = 0.0, dvdx = 0.0;
-    for (int d = 0; d < 3; d++) {
-      const double del = xx(i, d) - xx(j, d);
-      rsq += del * del;
-      dvdx += (vv(i, d) - vv(j, d)) * del;
-    }
-    const squeeze::PairParams &p = par(tt[i], tt[j]);
-    const double reach = rad[i] + rad[j] + p.gapcut;
-    if (rsq > reach * reach) return 0.0;
-    squeeze::PairGeometry geo;
-    squeeze::pair_force<KIND>(p, sqrt(rsq), rad[i], rad[j], dvdx, geo);
-    return (geo.c < p.form.c_lo || geo.c > p.form.c_hi) ? geo.c : 0.0;
-  };
-  const Kokkos::RangePolicy<DeviceType> range(0, list->inum);
-  Kokkos::parallel_reduce(
-      range,
-      KOKKOS_LAMBDA(const int ii, double &sum) {
-        const int i = d_ilist[ii];
-        for (int jj = 0; jj < d_numneigh[i]; jj++)
-          if (outside_c(i, jj) > 0.0) sum += 1.0;
-      },
-      count);
-  if (count == 0.0) return;
-  Kokkos::parallel_reduce(
-      range,
-      KOKKOS_LAMBDA(const int ii, double &lmin) {
-        const int i = d_ilist[ii];
-        for (int jj = 0; jj < d_numneigh[i]; jj++) {
-          const double c = outside_c(i, jj);
-          if (c > 0.0 && c < lmin) lmin = c;
-        }
-      },
-      Kokkos::Min<double>(cmin));
-  Kokkos::parallel_reduce(
-      range,
-      KOKKOS_LAMBDA(const int ii, double &lmax) {
-        const int i = d_ilist[ii];
-        for (int jj = 0; jj < d_numneigh[i]; jj++) {
-          const double c = outside_c(i, jj);
-          if (c > lmax) lmax = c;
-        }
-      },
-      Kokkos::Max<double>(cmax));
+  SqueezeOutsideRange<DeviceType, KIND> kernel;
+  kernel.d_neighbors = k_list->d_neighbors;
+  kernel.d_ilist = k_list->d_ilist;
+  kernel.d_numneigh = k_list->d_numneigh;
+  kernel.x = x;
+  kernel.v = v;
+  kernel.radius = radius;
+  kernel.type = type;
+  kernel.params = k_params.template view<DeviceType>();
+  SqueezeOutsideTally tally{0.0, INFINITY, 0.0};
+  Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tally);
+  count = tally.count;
+  cmin = tally.cmin;
+  cmax = tally.cmax;
 }
 
 template <class DeviceType>
