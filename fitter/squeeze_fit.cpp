@@ -105,7 +105,7 @@ std::vector<std::string> make_header(FormKind kind, bool relative, const std::ve
                                      const CoeffFile &file, const std::vector<std::string> &commands)
 {
   std::vector<std::string> h;
-  h.push_back(" DATE: " + today() + " UNITS: dimensionless CONTRIBUTOR: squeeze-fit " SQUEEZE_VERSION " (squeeze-powerlaw)");
+  h.push_back(" DATE: " + today() + " CONTRIBUTOR: squeeze-fit " SQUEEZE_VERSION " (squeeze-powerlaw)");
   h.push_back(" Coefficients of f(n,c) = integral_0^1 t^(n+2) (1 + c t^2)^-(2n+1) dt for pair_style squeeze/powerlaw");
   if (kind == FormKind::OCTAVE) {
     h.push_back(" form: OCTAVE. Near field c < 15: Chebyshev series (degree 15) on quarter octaves of v = 1 + c;");

@@ -30,6 +30,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 using namespace LAMMPS_NS;
@@ -703,7 +704,7 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
-    if (iarg + 1 >= narg) error->all(FLERR, "pair_style squeeze/powerlaw: keyword {} needs a value", key);
+    if (iarg + 1 >= narg) squeeze_compat::missing_args(lmp, FLERR, "pair_style squeeze/powerlaw " + key);
     if (key == "coeffs") {
       coeff_request = arg[iarg + 1];
     } else if (key == "form") {
@@ -716,10 +717,7 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
       if (!failure.empty()) error->all(FLERR, "pair_style squeeze/powerlaw: form: {}", failure);
       form_given = true;
     } else if (key == "stable") {
-      const std::string value = arg[iarg + 1];
-      if (value != "yes" && value != "no")
-        error->all(FLERR, "pair_style squeeze/powerlaw: stable must be yes or no, got {}", value);
-      stable = value == "yes";
+      stable = squeeze_compat::logical(lmp, "pair_style squeeze/powerlaw", key, arg[iarg + 1]);
     } else if (key == "stable_tol") {
       stable_tol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(stable_tol > 0.0 && stable_tol < 1.0))
@@ -747,6 +745,49 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
 }
 
 // Resolves and reads the coefficient file on every rank (files are small).
+// Where the coefficient file NAME is, as LAMMPS finds potentials: the working directory, then
+// $LAMMPS_POTENTIALS; then the data directory of an installed LAMMPS,
+// bin/../share/lammps/potentials (CMake installs ours there). Empty, with the reason in
+// `missing`, where it is in none of them.
+std::string PairSqueezePowerlaw::locate_coefficient_file(const std::string &name, std::string &missing)
+{
+  std::string path = utils::get_potential_file_path(name);
+  std::string installed;
+  char exe[PATH_MAX];
+  const ssize_t len = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
+  if (len > 0) {
+    exe[len] = '\0';
+    // the folder above bin/ (by hand: utils::path_dirname of 2021 is platform:: since)
+    std::string prefix = exe;
+    for (int up = 0; up < 2; up++) {
+      const auto slash = prefix.find_last_of('/');
+      prefix = slash == std::string::npos ? std::string() : prefix.substr(0, slash);
+    }
+    installed = prefix + "/share/lammps/potentials";
+  }
+  if (path.empty() && !installed.empty() && std::ifstream(installed + "/" + name).good())
+    path = installed + "/" + name;
+  if (path.empty()) {
+    missing = fmt::format("{} not found: looked in the working directory, in $LAMMPS_POTENTIALS "
+                          "({}) and in {}; set LAMMPS_POTENTIALS to the potentials folder of "
+                          "squeeze-powerlaw or install it (cmake --install)",
+                          name, getenv("LAMMPS_POTENTIALS") ? getenv("LAMMPS_POTENTIALS") : "not set",
+                          installed.empty() ? "bin/../share/lammps/potentials" : installed);
+    return path;
+  }
+  char resolved[PATH_MAX];
+  if (realpath(path.c_str(), resolved)) path = resolved;
+  return path;
+}
+
+void PairSqueezePowerlaw::broadcast_string(std::string &s)
+{
+  int length = static_cast<int>(s.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, world);
+  s.resize(length);
+  if (length > 0) MPI_Bcast(&s[0], length, MPI_CHAR, 0, world);
+}
+
 void PairSqueezePowerlaw::read_coefficients()
 {
   stores.clear();
@@ -764,36 +805,25 @@ void PairSqueezePowerlaw::read_coefficients()
                  "(made by: squeeze-fit fit --form {} --n N -o FILE)",
                  squeeze::form_name(kind), squeeze::form_name(kind));
   }
-  // as LAMMPS finds potentials: the working directory, then $LAMMPS_POTENTIALS; then the data
-  // directory of an installed LAMMPS, bin/../share/lammps/potentials (CMake installs ours there)
-  std::string path = utils::get_potential_file_path(name);
-  std::string installed;
-  char exe[PATH_MAX];
-  const ssize_t len = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (len > 0) {
-    exe[len] = '\0';
-    // the folder above bin/ (by hand: utils::path_dirname of 2021 is platform:: since)
-    std::string prefix = exe;
-    for (int up = 0; up < 2; up++) {
-      const auto slash = prefix.find_last_of('/');
-      prefix = slash == std::string::npos ? std::string() : prefix.substr(0, slash);
+  // Rank 0 finds and reads the file; every rank parses the same text (the reader's messages
+  // name the file and line on every rank, so errors stay error->all).
+  std::string path, text, missing;
+  if (comm->me == 0) {
+    path = locate_coefficient_file(name, missing);
+    if (!path.empty()) {
+      std::ifstream in(path);
+      std::ostringstream content;
+      content << in.rdbuf();
+      if (!in) missing = fmt::format("cannot read {}", path);
+      text = content.str();
     }
-    installed = prefix + "/share/lammps/potentials";
   }
-  if (path.empty() && !installed.empty() && std::ifstream(installed + "/" + name).good())
-    path = installed + "/" + name;
-  if (path.empty())
-    error->all(FLERR,
-               "pair_style squeeze/powerlaw: coefficient file {} not found: looked in the working "
-               "directory, in $LAMMPS_POTENTIALS ({}) and in {}; set LAMMPS_POTENTIALS to the "
-               "potentials folder of squeeze-powerlaw or install it (cmake --install)",
-               name, getenv("LAMMPS_POTENTIALS") ? getenv("LAMMPS_POTENTIALS") : "not set",
-               installed.empty() ? "bin/../share/lammps/potentials" : installed);
-  char resolved[PATH_MAX];
-  if (realpath(path.c_str(), resolved)) path = resolved;
+  for (std::string *s : {&path, &text, &missing}) broadcast_string(*s);
+  if (!missing.empty()) error->all(FLERR, "pair_style squeeze/powerlaw: coefficient file {}", missing);
   std::string failure;
   try {
-    file = squeeze::read_coeff_file(path);
+    std::istringstream in(text);
+    file = squeeze::read_coeff_stream(in, path);
   } catch (std::exception &e) {
     failure = e.what();
   }
@@ -868,7 +898,7 @@ void PairSqueezePowerlaw::coeff(int narg, char **arg)
         mode = static_cast<int>(FilmMode::IMMERSED);
         iarg += 2;
       } else if (how == "radius" || how == "ratio") {
-        if (iarg + 2 >= narg) error->all(FLERR, "pair_coeff squeeze/powerlaw: film {} needs a value", how);
+        if (iarg + 2 >= narg) squeeze_compat::missing_args(lmp, FLERR, "pair_coeff squeeze/powerlaw film " + how);
         fvalue = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
         if (!(fvalue > 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: film {} must be > 0, got {}", how, fvalue);
         mode = static_cast<int>(how == "radius" ? FilmMode::RADIUS : FilmMode::RATIO);
@@ -877,13 +907,13 @@ void PairSqueezePowerlaw::coeff(int narg, char **arg)
         error->all(FLERR, "pair_coeff squeeze/powerlaw: film {}: expected immersed, radius B or ratio x", how);
       }
     } else if (key == "smin") {
-      if (iarg + 1 >= narg) error->all(FLERR, "pair_coeff squeeze/powerlaw: smin needs a value");
+      if (iarg + 1 >= narg) squeeze_compat::missing_args(lmp, FLERR, "pair_coeff squeeze/powerlaw smin");
       smin_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(smin_one >= 0.0 && smin_one <= gapcut_one))
         error->all(FLERR, "pair_coeff squeeze/powerlaw: smin must be in [0, gapcut = {}], got {}", gapcut_one, smin_one);
       iarg += 2;
     } else if (key == "vreg") {
-      if (iarg + 1 >= narg) error->all(FLERR, "pair_coeff squeeze/powerlaw: vreg needs a value");
+      if (iarg + 1 >= narg) squeeze_compat::missing_args(lmp, FLERR, "pair_coeff squeeze/powerlaw vreg");
       if (strcmp(arg[iarg + 1], "auto") == 0) {
         vreg_one = VREG_AUTO;
       } else {

@@ -78,6 +78,8 @@ class PairSqueezePowerlaw : public Pair {
 
   void allocate();
   void read_coefficients();
+  std::string locate_coefficient_file(const std::string &name, std::string &missing);
+  void broadcast_string(std::string &s);
   const squeeze::FilmForm &film_form_for(double n);
   std::string pair_coeff_line(int i, int j) const;
   void check_radii_against_cutoff();

@@ -6,7 +6,7 @@
 
    Format (text; '#' starts a comment; numbers are whitespace separated across any lines):
 
-     # DATE: 2026-12-14 UNITS: dimensionless CONTRIBUTOR: squeeze-fit 1.0.0
+     # DATE: 2026-12-14 CONTRIBUTOR: squeeze-fit 1.0.0
      # ... header: form, n values, c range of validity, measured error per n, command line
      form OCTAVE
      c_range 1e-06 1e+12
@@ -221,10 +221,11 @@ inline std::string fmt_n(double n)
 
 // Reads a coefficient file. With only_n non-empty, keeps just those n (a scene carries only what
 // it needs); every n is still validated and listed in all_n.
-inline CoeffFile read_coeff_file(const std::string &path, const std::vector<double> &only_n = {})
+// From a stream (the pair style parses the text that rank 0 read); path names the source in the
+// messages.
+inline CoeffFile read_coeff_stream(std::istream &in, const std::string &path,
+                                   const std::vector<double> &only_n = {})
 {
-  std::ifstream in(path);
-  if (!in) throw CoeffFileError("cannot open coefficient file '" + path + "': " + std::strerror(errno));
   CoeffFile file;
   file.path = path;
   detail::TokenStream ts(in, path);
@@ -284,6 +285,14 @@ inline CoeffFile read_coeff_file(const std::string &path, const std::vector<doub
   }
   if (file.all_n.empty()) ts.fail("file has no entries ('n VALUE max_rel_error E values K')");
   return file;
+}
+
+// From the file at path.
+inline CoeffFile read_coeff_file(const std::string &path, const std::vector<double> &only_n = {})
+{
+  std::ifstream in(path);
+  if (!in) throw CoeffFileError("cannot open coefficient file '" + path + "': " + std::strerror(errno));
+  return read_coeff_stream(in, path, only_n);
 }
 
 inline void write_coeff_file(std::ostream &out, const CoeffFile &file)

@@ -15,7 +15,7 @@
    - pair-owned per-atom communication: 2021 `comm->forward_comm_pair(pair)` and
      `reverse_comm_pair`; since then overloads `comm->forward_comm(pair)` and `reverse_comm`.
    - yes/no keywords: utils::logical() is not in 29 Sep 2021; squeeze_compat::logical() reads
-     the same words in every release.
+     the same words in every release. Missing values: utils::missing_cmd_args() (2025, 2026).
    The rest of the Pair API the style uses (error->all with fmt arguments, utils::numeric,
    utils::get_potential_file_path, ev_tally_xyz, single, extract, restart and data hooks) is the
    same in all of them.
@@ -94,6 +94,17 @@ inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
   comm->reverse_comm(pair);
 #else
   comm->reverse_comm_pair(pair);
+#endif
+}
+
+// A keyword without its value: utils::missing_cmd_args() where the release has it (not in 29 Sep
+// 2021; we rely on it from the first release we test that has it), else the same message.
+inline void missing_args(LAMMPS_NS::LAMMPS *lmp, const char *file, int line, const std::string &cmd)
+{
+#if SQUEEZE_LAMMPS_VERSION >= 20250204
+  LAMMPS_NS::utils::missing_cmd_args(file, line, cmd, lmp->error);
+#else
+  lmp->error->all(file, line, "Illegal {} command: missing argument(s)", cmd);
 #endif
 }
 

@@ -32,7 +32,7 @@ foreach(k RANGE 4)
     message(FATAL_ERROR "A${k}+1: got ${got}, paper ${want}")
   endif()
 endforeach()
-if(NOT text MATCHES "# DATE: [0-9-]+ UNITS: dimensionless CONTRIBUTOR:")
+if(NOT text MATCHES "# DATE: [0-9-]+ CONTRIBUTOR:")
   message(FATAL_ERROR "missing LAMMPS potential header line")
 endif()
 

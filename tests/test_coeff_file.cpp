@@ -35,7 +35,7 @@ std::string read_error(const std::string &name, const std::string &text)
   return "";
 }
 
-const char *GOOD_A5 = "# DATE: 2026-12-14 UNITS: dimensionless CONTRIBUTOR: test\n"
+const char *GOOD_A5 = "# DATE: 2026-12-14 CONTRIBUTOR: test\n"
                       "form A5\n"
                       "c_range 2 400\n"
                       "n 0 max_rel_error 1e-3 values 5\n 1 -1.569 0.993 -0.303 0.105\n"
@@ -72,7 +72,7 @@ TEST(CoeffFile, RoundTripIsBitExact)
   f.form = FormKind::OCTAVE;
   f.c_min = 1e-6;
   f.c_max = 1e12;
-  f.header = {" DATE: 2026-12-14 UNITS: dimensionless CONTRIBUTOR: test", " second line"};
+  f.header = {" DATE: 2026-12-14 CONTRIBUTOR: test", " second line"};
   for (double n : {1.0 / 3.0, 0.5, 2.95}) {
     CoeffEntry e;
     e.n = n;

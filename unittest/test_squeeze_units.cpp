@@ -306,7 +306,7 @@ std::string error_of(const std::vector<std::string> &lines) {
 std::string third_file() {
   const std::string path = "squeeze-test-third.sqz";
   std::ofstream out(path);
-  out << "# DATE: 2026-12-15 UNITS: dimensionless CONTRIBUTOR: test\nform A5\nc_range 2 400\n"
+  out << "# DATE: 2026-12-15 CONTRIBUTOR: test\nform A5\nc_range 2 400\n"
          "n 0.33333333333333331 max_rel_error 1e-3 values 5\n 0.1 0.2 0.3 0.4 0.5\n"
          "n 1 max_rel_error 1e-3 values 5\n 0.1 0.2 0.3 0.4 0.5\n";
   return path;
