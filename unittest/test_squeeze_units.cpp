@@ -169,8 +169,9 @@ TEST(Units, PowerLawAgainstTheFormulaInSI) {
       const double F_si = 2 * MY_PI * K_si * std::pow((2 * n + 1) / n, n) * std::pow(V_si, n) *
                           std::pow(B_si, n + 3) / std::pow(s0_si, 2 * n + 1) *
                           squeeze::film_integral_reference(n, c);
-      // LAMMPS's vxmu2f and force units carry 9 to 11 digits
-      EXPECT_LE(std::fabs(got / (F_si / u.force) - 1.0), 1e-8)
+      // LAMMPS's vxmu2f constants differ from the CODATA 2018 values typed here by 1.7e-7
+      // (real, electron) and 9.2e-8 (metal); a missing or wrong factor is off by orders
+      EXPECT_LE(std::fabs(got / (F_si / u.force) - 1.0), 3e-7)
           << u.name << " n=" << n << ": got " << got << ", SI formula " << F_si / u.force;
     }
   }
