@@ -38,14 +38,8 @@ double tau_of(const squeeze_test::Spheres &s)
 
 squeeze_test::Spheres quasi_static(squeeze_test::Spheres s)
 {
-  s.advance(1e-6, 0.05, 1e-7);
-  double t = 0.0;
-  for (int k = 0; k < 40; k++) {
-    const double tau = tau_of(s);
-    s.advance(2 * tau, 0.05, INFINITY);
-    t += 2 * tau;
-    if (t > 40 * tau) break;
-  }
+  const double tau = squeeze_test::tau_estimate(s);
+  s.advance(40 * tau, 0.05, 0.05 * tau);
   return s;
 }
 
@@ -111,7 +105,7 @@ int main(int argc, char **argv)
         const auto got = squeeze_test::run_nbody(s, dt, chunk, chunks, pairs, "stable yes");
         double err = 0, err_be = 0;
         for (int c = 0; c < chunks; c++) {
-          ref.advance(chunk * dt, 0.1, INFINITY);
+          ref.advance(chunk * dt, 0.1, 0.1 * tau);
           be.run(chunk);
           const auto want = ref.gaps(pairs), mine = be.s.gaps(pairs);
           for (std::size_t k = 0; k < want.size(); k++) {

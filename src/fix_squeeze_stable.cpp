@@ -30,7 +30,7 @@ void FixSqueezeStable::setup(int vflag)
   post_force(vflag);
 }
 
-void FixSqueezeStable::post_force(int /*vflag*/)
+void FixSqueezeStable::post_force(int vflag)
 {
-  pair->stable_step();
+  pair->stable_step(vflag);
 }

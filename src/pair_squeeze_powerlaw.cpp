@@ -358,7 +358,7 @@ template <FormKind KIND> void PairSqueezePowerlaw::build_implicit_pairs()
 // Called by fix SQUEEZE_STABLE after every other force (and at set-up): the new velocities of
 // the next drift solve one backward-Euler step of all pairs' dampers together; the lubrication
 // forces that produce them through the integrator go into f and the pair virial.
-void PairSqueezePowerlaw::stable_step()
+void PairSqueezePowerlaw::stable_step(int vflag)
 {
   if (!implicit_now()) return;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
@@ -426,7 +426,12 @@ void PairSqueezePowerlaw::stable_step()
   // the implicit pair forces into f (held components keep what their fix set) and the virial
   fimpl.assign(n3, 0.0);
   Pair *top = force->pair;
-  const bool vglobal = top->vflag_global != 0, vatom = top->vflag_atom != 0 && top->vatom;
+  // the integrator's virial request of this step (the pair's own fdotr flag is cleared once
+  // compute() has taken f . r, before these forces existed); per atom: vatom, and cvatom for
+  // centroid stress where the top-level pair style keeps one
+  const bool vglobal = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
+  const bool vatom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
+  const bool cvatom = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
   for (const auto &q : ipairs) {
     double fc[3];
     for (int d = 0; d < 3; d++) {
@@ -434,7 +439,7 @@ void PairSqueezePowerlaw::stable_step()
       fimpl[3 * q.i + d] += fc[d];
       if (q.to_j) fimpl[3 * q.j + d] -= fc[d];
     }
-    if (vglobal || vatom) {
+    if (vglobal || vatom || cvatom) {
       double del[3];
       for (int d = 0; d < 3; d++) del[d] = atom->x[q.i][d] - atom->x[q.j][d];
       const double w6[6] = {del[0] * fc[0], del[1] * fc[1], del[2] * fc[2],
@@ -445,6 +450,12 @@ void PairSqueezePowerlaw::stable_step()
         for (int c = 0; c < 6; c++) {
           top->vatom[q.i][c] += 0.5 * w6[c];
           if (q.to_j) top->vatom[q.j][c] += 0.5 * w6[c];
+        }
+      if (cvatom)
+        for (int c = 0; c < 9; c++) {
+          const double w = 0.5 * w6[c < 6 ? c : c - 3];    // central force: symmetric tensor
+          top->cvatom[q.i][c] += w;
+          if (q.to_j) top->cvatom[q.j][c] += w;
         }
     }
   }

@@ -121,7 +121,7 @@ class PairSqueezePowerlaw : public Pair {
   void report_solver();
 
  public:
-  void stable_step();
+  void stable_step(int vflag);
   void comm_array(double *data, int width, bool forward);
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;

@@ -200,11 +200,24 @@ template <class Comm> class ImplicitSolver {
       line_values(zero, zero, 0.0, phi_zero, d_zero);
       if (phi_zero < phi_guess) u.swap(zero);
     }
+    // speed scale of the scene: RMS over the pairs of the approach speeds that v* and u give
+    {
+      double sums[2] = {0, 0};
+      for (const auto &q : pairs) {
+        const double V = q.vstar + approach(q, u.data());
+        sums[0] += q.weight * (q.vstar * q.vstar + V * V);
+        sums[1] += 2.0 * q.weight;
+      }
+      comm.sum(sums, 2);
+      speed_floor = sums[1] > 0.0 ? 1e-3 * std::sqrt(sums[0] / sums[1]) : 0.0;
+      last_residual = 1.0;
+    }
     for (int round = 0; round <= set.max_guard; ++round) {
       st.guard_rounds = round;
       bool done = false;
       for (int it = 0; it < set.max_newton; ++it) {
         st.residual = gradient(u);
+        last_residual = st.residual;
         if (st.residual <= set.tol) {
           done = true;
           break;
@@ -240,6 +253,8 @@ template <class Comm> class ImplicitSolver {
   const double *mdt;
   Comm &comm;
   std::vector<double> g, p, r, z, d, q, x, block;
+  double speed_floor = 0.0;    // n < 1: the Newton matrix takes dF/dV at no lower speed (times
+  double last_residual = 1.0;  // the relative residual of the last iterate)
 
   static double approach(const ImplicitPair &q, const double *w)
   {
@@ -256,7 +271,19 @@ template <class Comm> class ImplicitSolver {
       const double V = q.vstar + approach(q, u.data());
       q.speed = V;
       q.force = damper_force(q.law, V) + guard_force(q, V);
-      double k = damper_slope(q.law, V);
+      // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
+      // near zero flip its sign from one iterate to the next (sqrt-like), or get trapped there.
+      // Far from the solution (relative residual above 1e-2) the Newton matrix takes the secant
+      // slope F / V instead, which is larger than dF/dV for n < 1 and never reverses a pair's
+      // speed in the model (a Picard step); near it, dF/dV (quadratic convergence). Both with a
+      // floor on the speed, 1e-3 of the RMS approach speed of all pairs times the residual.
+      const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
+      const double Vm = std::fabs(V) < floor_now ? floor_now : std::fabs(V);
+      double k;
+      if (q.law.n < 1.0)
+        k = last_residual > 1e-2 ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
+      else
+        k = damper_slope(q.law, V);
       if (!(k <= q.k_cap)) k = q.k_cap;
       if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) k += q.rho;
       q.slope = k;
@@ -431,10 +458,13 @@ template <class Comm> class ImplicitSolver {
     dphi = s[1];
   }
 
-  // step length along p: the Newton step where it decreases Phi enough (Armijo) or where Phi is
-  // still descending there (convexity: then Phi fell); otherwise a secant step on dPhi/dalpha
-  // towards the minimum. The derivative test holds where rounding hides Phi's decrease near the
-  // solution.
+  // step length along p. Phi is convex along the line, so its derivative tells on which side of
+  // the minimum a point lies. The Newton step is taken where Phi is still descending there
+  // (then Phi fell) or falls enough (Armijo); where it is still descending, the step is also
+  // stretched (x4) while it descends: the Newton matrix overestimates dF/dV of a pair whose
+  // speed crosses zero for n < 1, and its steps are then short. Where the Newton step passed the
+  // minimum, secant steps on dPhi/dalpha go back. The derivative, a sum without cancellation,
+  // still decides where rounding hides Phi's decrease near the solution.
   double line_search(const std::vector<double> &u)
   {
     double phi0, d0;
@@ -442,6 +472,19 @@ template <class Comm> class ImplicitSolver {
     if (!(d0 < 0.0)) return 0.0;
     double alpha = 1.0, phi, dphi;
     line_values(u, p, alpha, phi, dphi);
+    if (dphi < 0.0) {
+      double lo = alpha, dlo = dphi;
+      for (int k = 0; k < 12 && dphi < 0.0; ++k) {
+        lo = alpha;
+        dlo = dphi;
+        alpha *= 4.0;
+        line_values(u, p, alpha, phi, dphi);
+      }
+      if (dphi < 0.0) return alpha;
+      const double next = lo + (alpha - lo) * dlo / (dlo - dphi);    // secant root in (lo, alpha)
+      line_values(u, p, next, phi, dphi);
+      return dphi <= 0.0 ? next : lo;
+    }
     for (int k = 0; k < 60; ++k) {
       if (dphi <= 0.0 || phi <= phi0 + 1e-4 * alpha * d0) return alpha;
       double next = alpha * d0 / (d0 - dphi);    // root of the secant of dPhi on [0, alpha]

@@ -138,6 +138,22 @@ struct Spheres {
   }
 };
 
+// The relaxation time of the stiffest pair when it carries a unit load at its terminal speed
+// V = (1 / A)^(1/n) (A: its force at unit speed): the time scale of the start-up transient
+inline double tau_estimate(const Spheres &s)
+{
+  double tau = INFINITY;
+  for (int i = 0; i < s.count(); i++)
+    for (int j = i + 1; j < s.count(); j++) {
+      const double gap = s.gaps({i, j})[0];
+      if (gap > s.gapcut || (s.held[i] && s.held[j])) continue;
+      const double A = s.pair_force(s.radius[i], s.radius[j], gap, 1.0);
+      const double m = s.held[i] ? s.mass[j] : s.held[j] ? s.mass[i] : s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
+      tau = std::fmin(tau, m * std::pow(1.0 / A, 1.0 / s.n) / s.n);
+    }
+  return tau;
+}
+
 // A chain of N spheres (d = 1, density 1) along x with gaps `gap`; the end spheres pushed inward
 // by a unit load, every sphere by a random load of size `noise` on top, loads summing to zero
 inline Spheres make_chain(int N, double gap, double K, double n, double noise, unsigned seed)

@@ -396,14 +396,8 @@ double tau_of(const squeeze_test::Spheres &s)
 // rest over 40 relaxation times
 squeeze_test::Spheres quasi_static(squeeze_test::Spheres s)
 {
-  s.advance(1e-6, 0.05, 1e-7);
-  double t = 0.0;
-  for (int k = 0; k < 40; k++) {
-    const double tau = tau_of(s);
-    s.advance(2 * tau, 0.05, INFINITY);
-    t += 2 * tau;
-    if (t > 40 * tau) break;
-  }
+  const double tau = squeeze_test::tau_estimate(s);
+  s.advance(40 * tau, 0.05, 0.05 * tau);
   return s;
 }
 
@@ -457,7 +451,7 @@ TEST_P(NBodyStable, GapErrorAgainstRK4)
           auto ref = s0;
           std::vector<std::vector<double>> want;
           for (int c = 0; c < chunks; c++) {
-            ref.advance(chunk * dt, 0.1, INFINITY);
+            ref.advance(chunk * dt, 0.1, 0.1 * tau);
             want.push_back(ref.gaps(pairs));
           }
           const auto got = squeeze_test::run_nbody(s0, dt, chunk, chunks, pairs, "stable yes stable_tol 1e-12");
@@ -499,7 +493,8 @@ TEST(NBodyStableEnergy, LubricationNeverRaisesTheKineticEnergy)
 
 TEST(NBodyStableHeld, FrozenFloorStaysPut)
 {
-  // a floor of 9 spheres with a sphere pushed onto each, at a step far above tau: the floor does
+  // a floor of 9 spheres with a sphere pushed onto each (no contact model: lubrication only, so
+  // the run stops before the gaps reach the floor), at 5 tau per step: the floor does
   // not move, whether it is outside every integrator, or integrated and held by fix setforce
   // 0 0 0 or fix freeze
   for (int way = 0; way < 3; way++) {
@@ -512,7 +507,7 @@ TEST(NBodyStableHeld, FrozenFloorStaysPut)
       for (int j = 0; j < 3; j++) s.add(1.2 * i, 1.2 * j, 0.0, 1.0, 1.0);
     for (int i = 0; i < 3; i++)
       for (int j = 0; j < 3; j++) {
-        s.add(1.2 * i + 0.05, 1.2 * j, 1.1, 1.0, 1.0);
+        s.add(1.2 * i + 0.01, 1.2 * j, 1.1, 1.0, 1.0);
         s.load[3 * (s.count() - 1) + 2] = -1.0;
       }
     std::vector<std::string> extra;
@@ -522,7 +517,7 @@ TEST(NBodyStableHeld, FrozenFloorStaysPut)
       extra = {"group floor id 1:9", way == 1 ? "fix hold floor setforce 0.0 0.0 0.0" : "fix hold floor freeze"};
     const auto pairs = s.close_pairs(0.2);
     const double tau = tau_of(quasi_static(s));
-    const auto got = squeeze_test::run_nbody(s, 50 * tau, 10, 2, pairs, "stable yes", false, extra);
+    const auto got = squeeze_test::run_nbody(s, 5 * tau, 10, 2, pairs, "stable yes", false, extra);
     ASSERT_FALSE(got.failed) << got.what;
     for (int k = 0; k < 27; k++) EXPECT_EQ(got.x[k], s.x[k]) << "way " << way << " floor coordinate " << k;
     for (int k = 9; k < 18; k++) EXPECT_LT(got.x[3 * k + 2], s.x[3 * k + 2]) << "way " << way;    // pushed down
