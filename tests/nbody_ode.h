@@ -155,7 +155,7 @@ inline double tau_estimate(const Spheres &s)
 }
 
 // A chain of N spheres (d = 1, density 1) along x with gaps `gap`; the end spheres pushed inward
-// by a unit load, every sphere by a random load of size `noise` on top, loads summing to zero
+// by a unit load, every sphere by a random axial load of size `noise` on top, loads summing to zero
 inline Spheres make_chain(int N, double gap, double K, double n, double noise, unsigned seed)
 {
   Spheres s;
@@ -168,7 +168,8 @@ inline Spheres make_chain(int N, double gap, double K, double n, double noise, u
   s.load[3 * (N - 1)] -= 1.0;
   double mean[3] = {0, 0, 0};
   for (int i = 0; i < N; i++)
-    for (int c = 0; c < 3; c++) s.load[3 * i + c] += noise * U(rng) * (c == 0 ? 1.0 : 0.3);
+    s.load[3 * i] += noise * U(rng);    // along the chain: normal lubrication gives no tangential
+                                        // resistance, sideways loads would fling spheres off
   for (int i = 0; i < N; i++)
     for (int c = 0; c < 3; c++) mean[c] += s.load[3 * i + c] / N;
   for (int i = 0; i < N; i++)
@@ -177,8 +178,8 @@ inline Spheres make_chain(int N, double gap, double K, double n, double noise, u
 }
 
 // 19 spheres (d = 1, density 1) on a simple cubic lattice of spacing 1 + gap within a ball,
-// displaced at random by up to 0.2 gap, each pulled toward the centre by a unit load plus a
-// random load of size `noise`, loads summing to zero
+// displaced at random by up to 0.2 gap, each pulled toward the centre by a load of random size
+// 1 +- noise, loads summing to zero
 inline Spheres make_cluster(double gap, double K, double n, double noise, unsigned seed)
 {
   Spheres s;
@@ -199,8 +200,9 @@ inline Spheres make_cluster(double gap, double K, double n, double noise, unsign
     double r = 0;
     for (int c = 0; c < 3; c++) r += s.x[3 * i + c] * s.x[3 * i + c];
     r = std::sqrt(r);
-    for (int c = 0; c < 3; c++) {
-      s.load[3 * i + c] = (r > 0 ? -s.x[3 * i + c] / r : 0.0) + noise * U(rng);
+    const double size = 1.0 + noise * U(rng);    // radial: normal lubrication gives no
+    for (int c = 0; c < 3; c++) {                  // tangential resistance to sideways loads
+      s.load[3 * i + c] = r > 0 ? -size * s.x[3 * i + c] / r : 0.0;
       mean[c] += s.load[3 * i + c] / N;
     }
   }
