@@ -103,6 +103,14 @@ SQUEEZE_FUNCTION double damper_potential(const DamperLaw &L, double V)
   return L.A * damper_pow(s, L.n) * s / (L.n + 1.0) + L.d_off;
 }
 
+// D(V) from F = damper_force(L, V), without a second power: |F| |V| / (n+1) + d_off above vreg
+SQUEEZE_FUNCTION double damper_potential_from_force(const DamperLaw &L, double V, double F)
+{
+  const double s = std::fabs(V);
+  if (s < L.vreg) return 0.5 * L.lin * s * s;
+  return std::fabs(F) * s / (L.n + 1.0) + L.d_off;
+}
+
 /* ----------------------------------------------------------------------
    The coupled solve
 ------------------------------------------------------------------------- */
@@ -444,8 +452,9 @@ template <class Comm> class ImplicitSolver {
       const double Vu = qq.vstar + approach(qq, u.data());
       const double dV = approach(qq, w.data());
       const double V = Vu + alpha * dV;
-      s[0] += qq.weight * (damper_potential(qq.law, V) + guard_potential(qq, V));
-      s[1] += qq.weight * (damper_force(qq.law, V) + guard_force(qq, V)) * dV;
+      const double F = damper_force(qq.law, V);
+      s[0] += qq.weight * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
+      s[1] += qq.weight * (F + guard_force(qq, V)) * dV;
     }
     for (int k = 0; k < 3 * nlocal; k++) {
       if (mdt[k] == 0.0) continue;
@@ -467,8 +476,10 @@ template <class Comm> class ImplicitSolver {
   // still decides where rounding hides Phi's decrease near the solution.
   double line_search(const std::vector<double> &u)
   {
-    double phi0, d0;
-    line_values(u, p, 0.0, phi0, d0);
+    // the slope at 0 is grad Phi . p (g is the gradient at u); Phi(u) only where Armijo needs it
+    double d0 = 0.0;
+    for (int k = 0; k < 3 * nlocal; k++) d0 += g[k] * p[k];
+    comm.sum(&d0, 1);
     if (!(d0 < 0.0)) return 0.0;
     double alpha = 1.0, phi, dphi;
     line_values(u, p, alpha, phi, dphi);
@@ -485,6 +496,8 @@ template <class Comm> class ImplicitSolver {
       line_values(u, p, next, phi, dphi);
       return dphi <= 0.0 ? next : lo;
     }
+    double phi0, slope0;
+    line_values(u, p, 0.0, phi0, slope0);
     for (int k = 0; k < 60; ++k) {
       if (dphi <= 0.0 || phi <= phi0 + 1e-4 * alpha * d0) return alpha;
       double next = alpha * d0 / (d0 - dphi);    // root of the secant of dPhi on [0, alpha]

@@ -44,6 +44,8 @@ TEST(ImplicitLaw, PotentialForceSlopeAgreeWithFiniteDifferences)
         const double dD = (damper_potential(L, V + h) - damper_potential(L, V - h)) / (2 * h);
         const double dF = (damper_force(L, V + h) - damper_force(L, V - h)) / (2 * h);
         EXPECT_NEAR(dD, damper_force(L, V), 1e-7 * std::fabs(damper_force(L, V)) + 1e-12) << n << " " << V;
+        EXPECT_NEAR(damper_potential_from_force(L, V, damper_force(L, V)), damper_potential(L, V),
+                    1e-14 * damper_potential(L, V));
         EXPECT_NEAR(dF, damper_slope(L, V), 1e-6 * damper_slope(L, V)) << n << " " << V;
         // the law itself: A |V|^n above vreg, matched linear law below
         const double s = std::fabs(V);
