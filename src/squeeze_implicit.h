@@ -129,6 +129,7 @@ struct ImplicitPair {
   double k_cap = INFINITY;   // largest slope used in the Newton matrix
   // per iterate
   double speed = 0.0;        // V at the current iterate
+  double last_speed = 0.0;   // V at the iterate before (n < 1: sign changes)
   double slope = 0.0;        // Newton matrix entry of the pair: capped dF/dV + guard
   double force = 0.0;        // F(V) + guard force: > 0 repulsive; the result
 };
@@ -281,17 +282,22 @@ template <class Comm> class ImplicitSolver {
       q.force = damper_force(q.law, V) + guard_force(q, V);
       // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
       // near zero flip its sign from one iterate to the next (sqrt-like), or get trapped there.
-      // Far from the solution (relative residual above 1e-2) the Newton matrix takes the secant
-      // slope F / V instead, which is larger than dF/dV for n < 1 and never reverses a pair's
-      // speed in the model (a Picard step); near it, dF/dV (quadratic convergence). Both with a
-      // floor on the speed, 1e-3 of the RMS approach speed of all pairs times the residual.
+      // Far from the solution (relative residual above 1e-2), and for a pair whose speed changed
+      // sign since the last iterate, the Newton matrix takes the secant slope F / V instead,
+      // which is larger than dF/dV for n < 1 and never reverses a pair's speed in the model (a
+      // Picard step); otherwise dF/dV (quadratic convergence). Both with a floor on the speed,
+      // 1e-3 of the RMS approach speed of all pairs times the residual.
       const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
       const double Vm = std::fabs(V) < floor_now ? floor_now : std::fabs(V);
       double k;
-      if (q.law.n < 1.0)
-        k = last_residual > 1e-2 ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
-      else
+      if (q.law.n < 1.0) {
+        // the secant also for a pair whose speed changed sign since the last iterate
+        const bool secant = last_residual > 1e-2 || !(V * q.last_speed > 0.0);
+        k = secant ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
+      } else {
         k = damper_slope(q.law, V);
+      }
+      q.last_speed = V;
       if (!(k <= q.k_cap)) k = q.k_cap;
       if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) k += q.rho;
       q.slope = k;
