@@ -50,9 +50,9 @@ double suspension_step(double n, const std::string &style, double dt, int steps,
   auto *lmp = new LAMMPS_NS::LAMMPS(8, const_cast<char **>(args), MPI_COMM_WORLD);
   auto cmd = [&](const std::string &line) { lmp->input->one(line.c_str()); };
   for (const char *line : {"units lj", "atom_style sphere", "comm_modify vel yes", "lattice sc 1.0",
-                           "region box block 0 10 0 10 0 10", "create_box 1 box", "create_atoms 1 box",
-                           "displace_atoms all random 0.05 0.05 0.05 5412", "set type 1 diameter 0.85",
-                           "velocity all create 0.05 4928 loop geom"})
+                           "region box block 0 10 0 10 0 10", "create_box 1 box",
+                           "create_atoms 1 box", "displace_atoms all random 0.05 0.05 0.05 5412",
+                           "set type 1 diameter 0.85", "velocity all create 0.05 4928 loop geom"})
     cmd(line);
   char buf[256];
   cmd("pair_style squeeze/powerlaw " + style);
@@ -70,7 +70,8 @@ double suspension_step(double n, const std::string &style, double dt, int steps,
     const auto start = std::chrono::steady_clock::now();
     std::snprintf(buf, sizeof buf, "run %d pre no post no", steps);
     cmd(buf);
-    per_step = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / steps;
+    per_step =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / steps;
   }
   delete lmp;
   return per_step;
@@ -81,12 +82,15 @@ int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
   const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
-  const auto file = squeeze::read_coeff_file(std::string(SQUEEZE_POTENTIALS_DIR) + "/squeeze-default.sqz");
+  const auto file =
+      squeeze::read_coeff_file(std::string(SQUEEZE_POTENTIALS_DIR) + "/squeeze-default.sqz");
   std::vector<squeeze::FilmFormStore> stores;
   stores.reserve(3);
 
-  std::printf("# stiff chains, K = 100, quasi-static start, max gap error against RK4 over 2e4 tau\n");
-  std::printf("spheres,n,dt_over_tau,steps,lammps_gap_error,serial_be_gap_error,lammps_min_gap,wall_seconds\n");
+  std::printf(
+      "# stiff chains, K = 100, quasi-static start, max gap error against RK4 over 2e4 tau\n");
+  std::printf("spheres,n,dt_over_tau,steps,lammps_gap_error,serial_be_gap_error,lammps_min_gap,"
+              "wall_seconds\n");
   for (int N : {3, 7})
     for (double n : {0.5, 1.0, 1.5}) {
       stores.push_back(squeeze::make_film_form(file.form, *file.find(n)));
@@ -113,8 +117,8 @@ int main(int argc, char **argv)
             err_be = std::fmax(err_be, std::fabs(mine[k] - want[k]));
           }
         }
-        std::printf("%d,%.1f,%g,%ld,%.3e,%.3e,%.4f,%.3e\n", N, n, ratio, chunk * chunks, err, err_be, got.min_gap,
-                    got.wall_seconds);
+        std::printf("%d,%.1f,%g,%ld,%.3e,%.3e,%.4f,%.3e\n", N, n, ratio, chunk * chunks, err,
+                    err_be, got.min_gap, got.wall_seconds);
         std::fflush(stdout);
       }
     }

@@ -42,10 +42,12 @@ static constexpr const char *PAPER_A5_FILE = "squeeze-paper-A5.sqz";     // A5, 
 PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
-    maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
-    stable_tol(1e-10), stable_iter(50), integrate_groups(0), move_groups(0), stat_solves(0), stat_newton(0),
-    stat_cg(0), stat_unconverged(0), stat_guard(0), stat_newton_max(0), warned_unconverged(0),
-    stat_residual_max(0.0), comm_ptr(nullptr), comm_width(0), check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0)
+    maxrad(nullptr), cut_max_gap(0.0), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL),
+    stable(false), stable_tol(1e-10), stable_iter(50), integrate_groups(0), move_groups(0),
+    stat_solves(0), stat_newton(0), stat_cg(0), stat_unconverged(0), stat_guard(0),
+    stat_newton_max(0), warned_unconverged(0), stat_residual_max(0.0), comm_ptr(nullptr),
+    comm_width(0), check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY),
+    tau_reported(0.0)
 {
   nextra = 2;    // compute pair: tau_min, dt / tau_min
   pvector = new double[nextra];
@@ -109,7 +111,7 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
   // x virial/energy tally x newton. Stable mode in dynamics: no force here; fix SQUEEZE_STABLE
   // adds the implicit ones (stable_step) once every other force is known.
-#define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON)   \
+#define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON)                                               \
   if (!implicit_now()) eval<KIND, POW, EV, NEWTON>();
 #define SQUEEZE_DISPATCH_FLAGS(KIND, POW)                \
   if (evflag) {                                          \
@@ -153,7 +155,8 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   }
 }
 
-template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void PairSqueezePowerlaw::eval()
+template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+void PairSqueezePowerlaw::eval()
 {
   const double dt = update->dt;
   const double *const *const x = atom->x;
@@ -235,7 +238,10 @@ struct PairComm {
   {
     if (newton) pair->comm_array(data, width, false);    // newton off: no ghost terms made
   }
-  void sum(double *data, int count) { MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world); }
+  void sum(double *data, int count)
+  {
+    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
+  }
 };
 }    // namespace
 
@@ -248,7 +254,8 @@ void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
   comm_ptr = nullptr;
 }
 
-int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/,
+                                           int * /*pbc*/)
 {
   const int w = comm_width;
   for (int k = 0; k < n; k++)
@@ -392,11 +399,21 @@ void PairSqueezePowerlaw::stable_step(int vflag)
     }
   }
   switch (kind) {
-    case FormKind::OCTAVE: build_implicit_pairs<FormKind::OCTAVE>(); break;
-    case FormKind::A5: build_implicit_pairs<FormKind::A5>(); break;
-    case FormKind::A4: build_implicit_pairs<FormKind::A4>(); break;
-    case FormKind::B3: build_implicit_pairs<FormKind::B3>(); break;
-    case FormKind::EXACT: build_implicit_pairs<FormKind::EXACT>(); break;
+  case FormKind::OCTAVE:
+    build_implicit_pairs<FormKind::OCTAVE>();
+    break;
+  case FormKind::A5:
+    build_implicit_pairs<FormKind::A5>();
+    break;
+  case FormKind::A4:
+    build_implicit_pairs<FormKind::A4>();
+    break;
+  case FormKind::B3:
+    build_implicit_pairs<FormKind::B3>();
+    break;
+  case FormKind::EXACT:
+    build_implicit_pairs<FormKind::EXACT>();
+    break;
   }
 
   PairComm pc{this, world, force->newton_pair != 0};
@@ -414,12 +431,13 @@ void PairSqueezePowerlaw::stable_step(int vflag)
   if (!st.converged || st.guard_violations) {
     ++stat_unconverged;
     if (comm->me == 0 && warned_unconverged < 10)
-      error->warning(FLERR,
-                     "pair squeeze/powerlaw: stable step {} did not converge: relative residual {:.3g} "
-                     "after {} Newton iterations (stable_tol {:.3g}, stable_iter {}), {} pairs closing "
-                     "below half the gap floor; raise stable_iter or reduce the time step{}",
-                     update->ntimestep, st.residual, st.newton, stable_tol, stable_iter, st.guard_violations,
-                     warned_unconverged == 9 ? " (further warnings of this run suppressed)" : "");
+      error->warning(
+          FLERR,
+          "pair squeeze/powerlaw: stable step {} did not converge: relative residual {:.3g} "
+          "after {} Newton iterations (stable_tol {:.3g}, stable_iter {}), {} pairs closing "
+          "below half the gap floor; raise stable_iter or reduce the time step{}",
+          update->ntimestep, st.residual, st.newton, stable_tol, stable_iter, st.guard_violations,
+          warned_unconverged == 9 ? " (further warnings of this run suppressed)" : "");
     ++warned_unconverged;
   }
 
@@ -470,12 +488,13 @@ void PairSqueezePowerlaw::report_solver()
 {
   if (!stable || stat_solves == 0) return;
   if (comm->me == 0)
-    utils::logmesg(lmp,
-                   "pair squeeze/powerlaw: step {}: stable mode: {} solves, Newton iterations {:.3g} per "
-                   "solve (max {}), CG iterations {:.3g} per solve, largest relative residual {:.3g}{}\n",
-                   update->ntimestep, stat_solves, double(stat_newton) / stat_solves, stat_newton_max,
-                   double(stat_cg) / stat_solves, stat_residual_max,
-                   stat_unconverged ? fmt::format(", {} not converged", stat_unconverged) : std::string());
+    utils::logmesg(
+        lmp,
+        "pair squeeze/powerlaw: step {}: stable mode: {} solves, Newton iterations {:.3g} per "
+        "solve (max {}), CG iterations {:.3g} per solve, largest relative residual {:.3g}{}\n",
+        update->ntimestep, stat_solves, double(stat_newton) / stat_solves, stat_newton_max,
+        double(stat_cg) / stat_solves, stat_residual_max,
+        stat_unconverged ? fmt::format(", {} not converged", stat_unconverged) : std::string());
   stat_solves = stat_newton = stat_cg = stat_unconverged = stat_guard = 0;
   stat_newton_max = 0;
   stat_residual_max = 0.0;
@@ -511,11 +530,13 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
       squeeze::PairGeometry geo;
       const double mi = mass_of(i), mj = mass_of(j);
       const double stop = capping ? squeeze::stop_rate_for(p, mi, mj, update->dt) : 0.0;
-      const double F = std::fabs(squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo, stop));
+      const double F = std::fabs(
+          squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo, stop));
       const double speed = std::fabs(geo.vn);
       if (speed == 0.0) continue;
       // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-      const double damping = geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      const double damping =
+          geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
       tau = std::fmin(tau, squeeze::relaxation_time(mi * mj / (mi + mj), damping));
     }
   }
@@ -603,22 +624,26 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
     } else if (key == "stable_tol") {
       stable_tol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(stable_tol > 0.0 && stable_tol < 1.0))
-        error->all(FLERR, "pair_style squeeze/powerlaw: stable_tol must be in (0, 1), got {}", arg[iarg + 1]);
+        error->all(FLERR, "pair_style squeeze/powerlaw: stable_tol must be in (0, 1), got {}",
+                   arg[iarg + 1]);
     } else if (key == "stable_iter") {
       stable_iter = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (stable_iter < 1)
-        error->all(FLERR, "pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got {}",
-                   arg[iarg + 1]);
+        error->all(
+            FLERR,
+            "pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got {}",
+            arg[iarg + 1]);
     } else if (key == "check") {
       check_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (check_every < 0)
         error->all(FLERR, "pair_style squeeze/powerlaw: check must be >= 0 steps (0: at set-up only), got {}",
                    check_every);
     } else {
-      error->all(FLERR,
-                 "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE, form NAME, "
-                 "stable yes/no, stable_tol X, stable_iter N or check N",
-                 key);
+      error->all(
+          FLERR,
+          "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE, form NAME, "
+          "stable yes/no, stable_tol X, stable_iter N or check N",
+          key);
     }
     iarg += 2;
   }
@@ -797,10 +822,11 @@ void PairSqueezePowerlaw::init_style()
   if (stable) {
     // minimisation: plain forces (compute() adds them; the fix acts in dynamics only)
     if (utils::strmatch(update->integrate_style, "^respa"))
-      error->all(FLERR,
-                 "pair_style squeeze/powerlaw: stable yes cannot be combined with run_style {}: the "
-                 "implicit step needs every force of the step at once; use run_style verlet",
-                 update->integrate_style);
+      error->all(
+          FLERR,
+          "pair_style squeeze/powerlaw: stable yes cannot be combined with run_style {}: the "
+          "implicit step needs every force of the step at once; use run_style verlet",
+          update->integrate_style);
     modify->add_fix("SQUEEZE_STABLE all SQUEEZE_STABLE");
     find_holding_fixes();
     warned_unconverged = 0;

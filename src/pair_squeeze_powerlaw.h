@@ -88,13 +88,13 @@ class PairSqueezePowerlaw : public Pair {
   // of all pairs' dampers (squeeze_implicit.h; fix SQUEEZE_STABLE calls stable_step()); in
   // dynamics compute() then adds no lubrication force, stable_step() adds the implicit ones
   bool stable;
-  double stable_tol;     // relative residual of the solve
-  int stable_iter;       // Newton iterations per solve
+  double stable_tol;    // relative residual of the solve
+  int stable_iter;    // Newton iterations per solve
   bool implicit_now() const;    // stable yes and dynamics (minimisation: plain forces)
-  std::vector<double> accel;     // per atom x 4: non-lubrication acceleration, held flag
+  std::vector<double> accel;    // per atom x 4: non-lubrication acceleration, held flag
   std::vector<double> vstar, mdt, usol, fimpl;    // per atom x 3 (mdt: owned)
   std::vector<squeeze::ImplicitPair> ipairs;
-  std::vector<int> held;         // per owned atom: bits 0-2 force set by a fix, bit 3 not moved
+  std::vector<int> held;    // per owned atom: bits 0-2 force set by a fix, bit 3 not moved
   // which fixes hold atoms, found at init: integrators' groups, fix move, setforce, freeze
   int integrate_groups, move_groups;
   std::vector<std::pair<int, int>> set_groups;    // (groupbit, components set)
@@ -120,7 +120,7 @@ class PairSqueezePowerlaw : public Pair {
   void report_stiffness();
   void report_solver();
 
- public:
+public:
   void stable_step(int vflag);
   void comm_array(double *data, int width, bool forward);
   int pack_forward_comm(int, int *, double *, int, int *) override;

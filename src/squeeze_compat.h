@@ -99,7 +99,7 @@ struct SetForcePeek : LAMMPS_NS::FixSetForce {
     auto *sf = dynamic_cast<LAMMPS_NS::FixSetForce *>(fix);
     if (!sf) return 0;
     int LAMMPS_NS::FixSetForce::*const styles[3] = {&SetForcePeek::xstyle, &SetForcePeek::ystyle,
-                                                     &SetForcePeek::zstyle};
+                                                    &SetForcePeek::zstyle};
     int bits = 0;
     for (int d = 0; d < 3; d++)
       if (sf->*styles[d] != 0) bits |= 1 << d;

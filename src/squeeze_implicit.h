@@ -49,11 +49,11 @@ namespace squeeze {
 ------------------------------------------------------------------------- */
 
 struct DamperLaw {
-  double A = 0.0;       // force per unit speed^n (prefactor f(n, c) B^(n+3) / s0^(2n+1))
-  double n = 1.0;       // flow index
+  double A = 0.0;    // force per unit speed^n (prefactor f(n, c) B^(n+3) / s0^(2n+1))
+  double n = 1.0;    // flow index
   double vreg = 0.0;    // linear law below this speed
-  double lin = 0.0;     // A vreg^(n-1): slope of the linear law
-  double d_off = 0.0;   // A vreg^(n+1) (1/2 - 1/(n+1)): makes D continuous at vreg
+  double lin = 0.0;    // A vreg^(n-1): slope of the linear law
+  double d_off = 0.0;    // A vreg^(n+1) (1/2 - 1/(n+1)): makes D continuous at vreg
 };
 
 SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg)
@@ -116,29 +116,29 @@ SQUEEZE_FUNCTION double damper_potential_from_force(const DamperLaw &L, double V
 ------------------------------------------------------------------------- */
 
 struct ImplicitPair {
-  int i = 0, j = 0;          // local atom indices; j may be a ghost
-  int to_j = 1;              // 1: this rank adds the pair's terms to j (j owned, or newton on)
-  double weight = 1.0;       // the pair's share in global sums: 1/2 where two ranks hold it
-  double e[3] = {0, 0, 0};   // unit normal (x_i - x_j) / r
+  int i = 0, j = 0;    // local atom indices; j may be a ghost
+  int to_j = 1;    // 1: this rank adds the pair's terms to j (j owned, or newton on)
+  double weight = 1.0;    // the pair's share in global sums: 1/2 where two ranks hold it
+  double e[3] = {0, 0, 0};    // unit normal (x_i - x_j) / r
   DamperLaw law;
-  double vstar = 0.0;        // approach speed that the other forces alone give
-  double v_max = INFINITY;   // gap guard: target bound on V (INFINITY: no guard)
-  double v_accept = INFINITY;// gap guard: accepted bound on V
-  double rho = 0.0;          // gap guard: penalty
-  double lambda = 0.0;       // gap guard: multiplier
-  double k_cap = INFINITY;   // largest slope used in the Newton matrix
+  double vstar = 0.0;    // approach speed that the other forces alone give
+  double v_max = INFINITY;    // gap guard: target bound on V (INFINITY: no guard)
+  double v_accept = INFINITY;    // gap guard: accepted bound on V
+  double rho = 0.0;    // gap guard: penalty
+  double lambda = 0.0;    // gap guard: multiplier
+  double k_cap = INFINITY;    // largest slope used in the Newton matrix
   // per iterate
-  double speed = 0.0;        // V at the current iterate
-  double last_speed = 0.0;   // V at the iterate before (n < 1: sign changes)
-  double slope = 0.0;        // Newton matrix entry of the pair: capped dF/dV + guard
-  double force = 0.0;        // F(V) + guard force: > 0 repulsive; the result
+  double speed = 0.0;    // V at the current iterate
+  double last_speed = 0.0;    // V at the iterate before (n < 1: sign changes)
+  double slope = 0.0;    // Newton matrix entry of the pair: capped dF/dV + guard
+  double force = 0.0;    // F(V) + guard force: > 0 repulsive; the result
 };
 
 struct ImplicitSettings {
-  double tol = 1e-10;     // relative residual |grad Phi| / (|m u / dt| + |sum of pair forces|)
+  double tol = 1e-10;    // relative residual |grad Phi| / (|m u / dt| + |sum of pair forces|)
   int max_newton = 50;    // Newton iterations per guard round
-  int max_cg = 2000;      // CG iterations per Newton system
-  int max_guard = 30;     // guard rounds (multiplier updates)
+  int max_cg = 2000;    // CG iterations per Newton system
+  int max_guard = 30;    // guard rounds (multiplier updates)
 };
 
 struct ImplicitStats {
@@ -167,7 +167,8 @@ SQUEEZE_FUNCTION double guard_potential(const ImplicitPair &p, double V)
 // (the free atom's mass where the other is held): the gap guard while the gap is above the floor
 // (penalty rho = 100 mu / dt: stiff against the pair's inertia, mild for CG), and the cap of the
 // Newton matrix, 1e12 mu / dt, far above any slope that changes the step.
-SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, double mu, double dt)
+SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, double mu,
+                                     double dt)
 {
   p.k_cap = 1e12 * mu / dt;
   if (gap > floor) {
@@ -185,9 +186,11 @@ SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, 
    mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one. u[3 nall]: on entry the initial
    guess (held entries 0; ghosts are filled here), on return the solution. */
 template <class Comm> class ImplicitSolver {
- public:
-  ImplicitSolver(std::vector<ImplicitPair> &pairs_, int nlocal_, int nall_, const double *mdt_, Comm &comm_) :
-      pairs(pairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_)
+public:
+  ImplicitSolver(std::vector<ImplicitPair> &pairs_, int nlocal_, int nall_, const double *mdt_,
+                 Comm &comm_) :
+      pairs(pairs_),
+      nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_)
   {
   }
 
@@ -256,14 +259,14 @@ template <class Comm> class ImplicitSolver {
     return st;
   }
 
- private:
+private:
   std::vector<ImplicitPair> &pairs;
   const int nlocal, nall;
   const double *mdt;
   Comm &comm;
   std::vector<double> g, p, r, z, d, q, x, block;
   double speed_floor = 0.0;    // n < 1: the Newton matrix takes dF/dV at no lower speed (times
-  double last_residual = 1.0;  // the relative residual of the last iterate)
+  double last_residual = 1.0;    // the relative residual of the last iterate)
 
   static double approach(const ImplicitPair &q, const double *w)
   {
@@ -345,7 +348,8 @@ template <class Comm> class ImplicitSolver {
     block.assign(6 * static_cast<std::size_t>(nall), 0.0);
     for (const auto &q : pairs) {
       const double *e = q.e;
-      const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2], e[0] * e[1], e[0] * e[2], e[1] * e[2]};
+      const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
+                           e[0] * e[1], e[0] * e[2], e[1] * e[2]};
       for (int c = 0; c < 6; c++) {
         block[6 * q.i + c] += q.slope * b[c];
         if (q.to_j) block[6 * q.j + c] += q.slope * b[c];
@@ -450,8 +454,8 @@ template <class Comm> class ImplicitSolver {
   }
 
   // Phi(u + alpha w) and its derivative in alpha (u, w with ghosts)
-  void line_values(const std::vector<double> &u, const std::vector<double> &w, double alpha, double &phi,
-                   double &dphi)
+  void line_values(const std::vector<double> &u, const std::vector<double> &w, double alpha,
+                   double &phi, double &dphi)
   {
     double s[2] = {0, 0};
     for (const auto &qq : pairs) {

@@ -71,7 +71,7 @@ struct PairGeometry {
   double vn = 0.0;       // approach speed, > 0 when the gap closes
   double gap = 0.0;      // surface gap r - R1 - R2 (negative on overlap)
   double floor = 0.0;    // gaps are evaluated at no less than this: max(smin, SMIN_FLOOR R)
-  int capped = 0;        // 1: vreg auto capped the force at stop_rate |V| (the linear law)
+  int capped = 0;    // 1: vreg auto capped the force at stop_rate |V| (the linear law)
 };
 
 // Signed force magnitude (> 0 repulsive: on approach) for a pair already known to be inside
@@ -126,8 +126,8 @@ SQUEEZE_FUNCTION double stop_rate_for(const PairParams &p, double mi, double mj,
 // Stable mode (squeeze_implicit.h): the pair's damper at its frozen gap, F = A |V|^n above vreg.
 // A is the force at unit approach speed of the plain power law; geo gets the geometry.
 template <FormKind KIND>
-SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, double radi, double radj,
-                                                PairGeometry &geo)
+SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, double radi,
+                                                double radj, PairGeometry &geo)
 {
   geo.rinv = 1.0 / r;
   geo.vn = 0.0;

@@ -21,9 +21,9 @@ struct Spheres {
   // fluid and film: immersed (B = R_eff), floor of the evaluated gap
   double K = 1.0, n = 1.0, gapcut = 0.3, smin = 1e-6;
   const squeeze::FilmForm *form = nullptr;    // f(n, c); nullptr: the reference evaluator
-  std::vector<double> x, v, load;             // 3 per sphere
+  std::vector<double> x, v, load;    // 3 per sphere
   std::vector<double> radius, mass;
-  std::vector<int> held;                      // 1: the sphere never moves (a floor)
+  std::vector<int> held;    // 1: the sphere never moves (a floor)
 
   int count() const { return static_cast<int>(radius.size()); }
   void add(double px, double py, double pz, double d, double density)
@@ -42,15 +42,18 @@ struct Spheres {
     const double R = 2.0 * R1 * R2 / (R1 + R2), B = R;
     const double s0 = std::fmax(s, std::fmax(smin, 1e-9 * R));
     const double c = B * B / (R * s0);
-    const double f = form ? squeeze::film_integral(*form, c) : squeeze::film_integral_reference(n, c);
-    const double pre = n == 0.0 ? 2.0 * M_PI * K : 2.0 * M_PI * K * std::pow((2.0 * n + 1.0) / n, n);
-    const double F = pre * std::pow(std::fabs(V), n) * std::pow(B, n + 3.0) / std::pow(s0, 2.0 * n + 1.0) * f;
+    const double f =
+        form ? squeeze::film_integral(*form, c) : squeeze::film_integral_reference(n, c);
+    const double pre =
+        n == 0.0 ? 2.0 * M_PI * K : 2.0 * M_PI * K * std::pow((2.0 * n + 1.0) / n, n);
+    const double F =
+        pre * std::pow(std::fabs(V), n) * std::pow(B, n + 3.0) / std::pow(s0, 2.0 * n + 1.0) * f;
     return V >= 0 ? F : -F;
   }
 
   // accelerations at (x, v); also the smallest pair relaxation time m_eff / (dF/dV) (n F / V)
-  void accelerations(const std::vector<double> &px, const std::vector<double> &pv, std::vector<double> &a,
-                     double *tau_min = nullptr) const
+  void accelerations(const std::vector<double> &px, const std::vector<double> &pv,
+                     std::vector<double> &a, double *tau_min = nullptr) const
   {
     const int N = count();
     a.assign(3 * N, 0.0);
@@ -73,7 +76,9 @@ struct Spheres {
           f[3 * j + c] -= F * del[c] / r;
         }
         if (tau_min && V != 0.0) {
-          const double m_eff = (held[i] ? mass[j] : held[j] ? mass[i] : mass[i] * mass[j] / (mass[i] + mass[j]));
+          const double m_eff = (held[i]   ? mass[j]
+                                : held[j] ? mass[i]
+                                          : mass[i] * mass[j] / (mass[i] + mass[j]));
           tmin = std::fmin(tmin, m_eff * std::fabs(V) / (n * std::fabs(F)));
         }
       }
@@ -119,7 +124,8 @@ struct Spheres {
     for (std::size_t k = 0; k + 1 < pairs.size(); k += 2) {
       const int i = pairs[k], j = pairs[k + 1];
       double r2 = 0;
-      for (int c = 0; c < 3; c++) r2 += (x[3 * i + c] - x[3 * j + c]) * (x[3 * i + c] - x[3 * j + c]);
+      for (int c = 0; c < 3; c++)
+        r2 += (x[3 * i + c] - x[3 * j + c]) * (x[3 * i + c] - x[3 * j + c]);
       out.push_back(std::sqrt(r2) - radius[i] - radius[j]);
     }
     return out;
@@ -148,7 +154,9 @@ inline double tau_estimate(const Spheres &s)
       const double gap = s.gaps({i, j})[0];
       if (gap > s.gapcut || (s.held[i] && s.held[j])) continue;
       const double A = s.pair_force(s.radius[i], s.radius[j], gap, 1.0);
-      const double m = s.held[i] ? s.mass[j] : s.held[j] ? s.mass[i] : s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
+      const double m = s.held[i]   ? s.mass[j]
+                       : s.held[j] ? s.mass[i]
+                                   : s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
       tau = std::fmin(tau, m * std::pow(1.0 / A, 1.0 / s.n) / s.n);
     }
   return tau;
@@ -169,7 +177,7 @@ inline Spheres make_chain(int N, double gap, double K, double n, double noise, u
   double mean[3] = {0, 0, 0};
   for (int i = 0; i < N; i++)
     s.load[3 * i] += noise * U(rng);    // along the chain: normal lubrication gives no tangential
-                                        // resistance, sideways loads would fling spheres off
+        // resistance, sideways loads would fling spheres off
   for (int i = 0; i < N; i++)
     for (int c = 0; c < 3; c++) mean[c] += s.load[3 * i + c] / N;
   for (int i = 0; i < N; i++)
@@ -192,7 +200,8 @@ inline Spheres make_cluster(double gap, double K, double n, double noise, unsign
     for (int j = -2; j <= 2; j++)
       for (int k = -2; k <= 2; k++) {
         if (i * i + j * j + k * k > 2) continue;    // centre, 6 faces, 12 edges: 19 spheres
-        s.add(a * i + 0.2 * gap * U(rng), a * j + 0.2 * gap * U(rng), a * k + 0.2 * gap * U(rng), 1.0, 1.0);
+        s.add(a * i + 0.2 * gap * U(rng), a * j + 0.2 * gap * U(rng), a * k + 0.2 * gap * U(rng),
+              1.0, 1.0);
       }
   const int N = s.count();
   double mean[3] = {0, 0, 0};
@@ -201,7 +210,7 @@ inline Spheres make_cluster(double gap, double K, double n, double noise, unsign
     for (int c = 0; c < 3; c++) r += s.x[3 * i + c] * s.x[3 * i + c];
     r = std::sqrt(r);
     const double size = 1.0 + noise * U(rng);    // radial: normal lubrication gives no
-    for (int c = 0; c < 3; c++) {                  // tangential resistance to sideways loads
+    for (int c = 0; c < 3; c++) {    // tangential resistance to sideways loads
       s.load[3 * i + c] = r > 0 ? -size * s.x[3 * i + c] / r : 0.0;
       mean[c] += s.load[3 * i + c] / N;
     }

@@ -20,7 +20,8 @@ struct SerialComm {
 
 // Lubrication forces (3 per sphere) of one implicit step at s.x, with s.v the velocity of the
 // last drift and the loads the other forces; stats of the solve in *st
-inline std::vector<double> implicit_forces(const Spheres &s, double dt, const squeeze::ImplicitSettings &set,
+inline std::vector<double> implicit_forces(const Spheres &s, double dt,
+                                           const squeeze::ImplicitSettings &set,
                                            squeeze::ImplicitStats *st = nullptr)
 {
   const int N = s.count();
@@ -47,7 +48,9 @@ inline std::vector<double> implicit_forces(const Spheres &s, double dt, const sq
       p.law = squeeze::damper_law(s.pair_force(s.radius[i], s.radius[j], gap, 1.0), s.n, 0.0);
       p.vstar = 0;
       for (int c = 0; c < 3; c++) p.vstar -= (vstar[3 * i + c] - vstar[3 * j + c]) * p.e[c];
-      const double mu = s.held[i] ? s.mass[j] : s.held[j] ? s.mass[i] : s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
+      const double mu = s.held[i]   ? s.mass[j]
+                        : s.held[j] ? s.mass[i]
+                                    : s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
       const double R = 2 * s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]);
       const double floor = std::fmax(s.smin, 1e-9 * R);
       squeeze::implicit_guard(p, gap, floor, mu, dt);
@@ -77,7 +80,8 @@ struct VerletImplicit {
   int newton = 0, cg = 0, solves = 0;
   bool converged = true;
 
-  VerletImplicit(const Spheres &s0, double dt_, const squeeze::ImplicitSettings &set_) : s(s0), dt(dt_), set(set_)
+  VerletImplicit(const Spheres &s0, double dt_, const squeeze::ImplicitSettings &set_) :
+      s(s0), dt(dt_), set(set_)
   {
     f = forces();
   }

@@ -17,7 +17,8 @@ namespace {
 const FilmForm *octave_form(double n)
 {
   static std::vector<FilmFormStore> stores;
-  static const auto file = read_coeff_file(std::string(SQUEEZE_POTENTIALS_DIR) + "/squeeze-default.sqz");
+  static const auto file =
+      read_coeff_file(std::string(SQUEEZE_POTENTIALS_DIR) + "/squeeze-default.sqz");
   for (const auto &s : stores)
     if (s.form.n == n) return &s.form;
   stores.reserve(16);
@@ -43,7 +44,8 @@ TEST(ImplicitLaw, PotentialForceSlopeAgreeWithFiniteDifferences)
         const double h = 1e-6 * std::fmax(std::fabs(V), 1e-3);
         const double dD = (damper_potential(L, V + h) - damper_potential(L, V - h)) / (2 * h);
         const double dF = (damper_force(L, V + h) - damper_force(L, V - h)) / (2 * h);
-        EXPECT_NEAR(dD, damper_force(L, V), 1e-7 * std::fabs(damper_force(L, V)) + 1e-12) << n << " " << V;
+        EXPECT_NEAR(dD, damper_force(L, V), 1e-7 * std::fabs(damper_force(L, V)) + 1e-12)
+            << n << " " << V;
         EXPECT_NEAR(damper_potential_from_force(L, V, damper_force(L, V)), damper_potential(L, V),
                     1e-14 * damper_potential(L, V));
         EXPECT_NEAR(dF, damper_slope(L, V), 1e-6 * damper_slope(L, V)) << n << " " << V;
@@ -54,8 +56,8 @@ TEST(ImplicitLaw, PotentialForceSlopeAgreeWithFiniteDifferences)
       }
       // D is continuous at vreg
       if (vreg > 0)
-        EXPECT_NEAR(damper_potential(L, vreg * (1 - 1e-12)), damper_potential(L, vreg * (1 + 1e-12)),
-                    1e-10 * damper_potential(L, vreg));
+        EXPECT_NEAR(damper_potential(L, vreg * (1 - 1e-12)),
+                    damper_potential(L, vreg * (1 + 1e-12)), 1e-10 * damper_potential(L, vreg));
     }
 }
 
@@ -96,7 +98,8 @@ TEST(ImplicitSolve, OptimalityEnergyMomentum)
       EXPECT_LE(err, 1e-9 * scale) << "n=" << n << " dt=" << dt;
       for (double m : mom) EXPECT_LE(std::fabs(m), 64 * 2.2e-16 * fmax * s.count());
       EXPECT_LE(kinetic(s, vnew), kinetic(s, vstar)) << "n=" << n << " dt=" << dt;
-      std::printf("cluster n=%.1f dt=%g: newton %d cg %d residual %.2e\n", n, dt, st.newton, st.cg, st.residual);
+      std::printf("cluster n=%.1f dt=%g: newton %d cg %d residual %.2e\n", n, dt, st.newton, st.cg,
+                  st.residual);
     }
 }
 
@@ -151,9 +154,10 @@ TEST(ImplicitTrajectory, ThreeSphereChainAgainstRK4)
       run.run(steps);
       const auto got = run.s.gaps(pairs);
       double err = 0;
-      for (std::size_t k = 0; k < got.size(); k++) err = std::fmax(err, std::fabs(got[k] - want[k]));
-      std::printf("chain3 n=%.1f dt/tau=%g (tau %.3g): gap error %.2e (gaps %.4f %.4f)\n", n, ratio, tau, err,
-                  got[0], got[1]);
+      for (std::size_t k = 0; k < got.size(); k++)
+        err = std::fmax(err, std::fabs(got[k] - want[k]));
+      std::printf("chain3 n=%.1f dt/tau=%g (tau %.3g): gap error %.2e (gaps %.4f %.4f)\n", n, ratio,
+                  tau, err, got[0], got[1]);
       EXPECT_TRUE(run.converged);
       EXPECT_LE(err, 0.02 * ratio + 1e-4) << "n=" << n << " dt/tau=" << ratio;
     }

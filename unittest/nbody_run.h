@@ -26,9 +26,9 @@ namespace squeeze_test {
 
 struct NBodyResult {
   std::vector<std::vector<double>> gaps;    // per sample: the listed pairs' gaps
-  std::vector<double> x, v, f;              // final state, 3 per sphere (f: last step's forces)
+  std::vector<double> x, v, f;    // final state, 3 per sphere (f: last step's forces)
   double min_gap = INFINITY;
-  double max_power = -INFINITY;             // largest lubrication power sum F . v(next drift) / scale
+  double max_power = -INFINITY;    // largest lubrication power sum F . v(next drift) / scale
   double wall_seconds = 0.0;
   bool failed = false;
   std::string what;
@@ -37,9 +37,9 @@ struct NBodyResult {
 // Runs s in LAMMPS with time step dt: `chunks` samples every `chunk` steps (per_step: also the
 // lubrication power after every step, which needs runs of one step). style_args follow
 // "pair_style squeeze/powerlaw"; held spheres are left out of fix nve.
-inline NBodyResult run_nbody(const Spheres &s, double dt, long chunk, int chunks, const std::vector<int> &pairs,
-                             const std::string &style_args, bool per_step = false,
-                             const std::vector<std::string> &extra = {},
+inline NBodyResult run_nbody(const Spheres &s, double dt, long chunk, int chunks,
+                             const std::vector<int> &pairs, const std::string &style_args,
+                             bool per_step = false, const std::vector<std::string> &extra = {},
                              std::vector<double> *virial = nullptr)
 {
   NBodyResult out;
@@ -57,13 +57,14 @@ inline NBodyResult run_nbody(const Spheres &s, double dt, long chunk, int chunks
     cmd("region box block -30 30 -30 30 -30 30");
     cmd("create_box 1 box");
     for (int i = 0; i < N; i++) {
-      std::snprintf(buf, sizeof buf, "create_atoms 1 single %.17g %.17g %.17g units box", s.x[3 * i], s.x[3 * i + 1],
-                    s.x[3 * i + 2]);
+      std::snprintf(buf, sizeof buf, "create_atoms 1 single %.17g %.17g %.17g units box",
+                    s.x[3 * i], s.x[3 * i + 1], s.x[3 * i + 2]);
       cmd(buf);
     }
     cmd("group mobile empty");
     for (int i = 0; i < N; i++) {
-      std::snprintf(buf, sizeof buf, "set atom %d diameter %.17g mass %.17g vx %.17g vy %.17g vz %.17g", i + 1,
+      std::snprintf(buf, sizeof buf,
+                    "set atom %d diameter %.17g mass %.17g vx %.17g vy %.17g vz %.17g", i + 1,
                     2 * s.radius[i], s.mass[i], s.v[3 * i], s.v[3 * i + 1], s.v[3 * i + 2]);
       cmd(buf);
       std::snprintf(buf, sizeof buf, "group a%d id %d", i + 1, i + 1);
@@ -71,12 +72,14 @@ inline NBodyResult run_nbody(const Spheres &s, double dt, long chunk, int chunks
       if (!s.held[i]) cmd("group mobile union mobile a" + std::to_string(i + 1));
       const double *L = &s.load[3 * i];
       if (L[0] != 0.0 || L[1] != 0.0 || L[2] != 0.0) {
-        std::snprintf(buf, sizeof buf, "fix L%d a%d addforce %.17g %.17g %.17g", i + 1, i + 1, L[0], L[1], L[2]);
+        std::snprintf(buf, sizeof buf, "fix L%d a%d addforce %.17g %.17g %.17g", i + 1, i + 1, L[0],
+                      L[1], L[2]);
         cmd(buf);
       }
     }
     cmd("pair_style squeeze/powerlaw " + style_args);
-    std::snprintf(buf, sizeof buf, "pair_coeff * * %.17g %.17g %.17g smin %.17g vreg 0", s.K, s.n, s.gapcut, s.smin);
+    std::snprintf(buf, sizeof buf, "pair_coeff * * %.17g %.17g %.17g smin %.17g vreg 0", s.K, s.n,
+                  s.gapcut, s.smin);
     cmd(buf);
     cmd("neighbor 0.3 bin");
     cmd("neigh_modify every 1 delay 0 check yes");
@@ -128,7 +131,8 @@ inline NBodyResult run_nbody(const Spheres &s, double dt, long chunk, int chunks
       for (double q : out.x)
         if (!std::isfinite(q)) throw std::runtime_error("position not finite");
     }
-    out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (virial) {
       // the top-level pair's virial xx and the summed per-atom stress of the last step
       (*virial)[0] = lmp->force->pair->virial[0];

@@ -404,8 +404,9 @@ TEST(Errors, StableMode)
 {
   EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw stable yes stable_tol -1"}),
               HasSubstr("pair_style squeeze/powerlaw: stable_tol must be in (0, 1), got -1"));
-  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw stable yes stable_iter 0"}),
-              HasSubstr("pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got 0"));
+  EXPECT_THAT(
+      error_of(SPHERES, {"pair_style squeeze/powerlaw stable yes stable_iter 0"}),
+      HasSubstr("pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got 0"));
   auto setup = SPHERES;
   setup.push_back("pair_style squeeze/powerlaw stable yes");
   setup.push_back("pair_coeff * * 1 0.5 0.3");

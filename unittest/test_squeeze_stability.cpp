@@ -204,7 +204,8 @@ TEST(FreeApproach, KineticEnergyDecreasesAndTheGapMatches)
         for (std::size_t k = 1; k < r.gaps.size(); ++k) {
           const double speed = (r.gaps[k - 1] - r.gaps[k]) / dt;
           // (once at rest, the coupled solve leaves a speed at its tolerance: 1e-12 of V0)
-          EXPECT_LE(speed, last * (1 + 1e-12) + 1e-12 * V0) << "n=" << n << " dt/tau=" << ratio << " step " << k;
+          EXPECT_LE(speed, last * (1 + 1e-12) + 1e-12 * V0)
+              << "n=" << n << " dt/tau=" << ratio << " step " << k;
           EXPECT_GE(speed, -1e-12 * V0) << "n=" << n << " dt/tau=" << ratio;
           last = speed;
         }
@@ -439,7 +440,8 @@ TEST_P(NBodyStable, GapErrorAgainstRK4)
   };
   // (the cluster over 4e3 tau: its spheres slide past each other freely, normal lubrication
   // gives no tangential resistance)
-  const Regime regimes[] = {{1.0, 40.0, {0.1, 1.0, 10.0}}, {100.0, shape == 2 ? 4e3 : 2e4, {100.0, 1000.0}}};
+  const Regime regimes[] = {{1.0, 40.0, {0.1, 1.0, 10.0}},
+                            {100.0, shape == 2 ? 4e3 : 2e4, {100.0, 1000.0}}};
   for (double n : {0.5, 1.0, 1.5})
     for (const auto &rg : regimes)
       for (int start = 0; start < 2; start++) {
@@ -452,8 +454,10 @@ TEST_P(NBodyStable, GapErrorAgainstRK4)
           if (shape == 2 && n == 1.5 && ratio == 1000.0) {
             // not run: one step is ~1 time unit, in which a sphere's load alone moves it by more
             // than d (L dt^2 / m = 1.7): spheres beyond gapcut, not lubricated, fly into overlap
-            std::printf("nbody %-10s n = %.1f K = 100 dt/tau = 1000: not run (free flight beyond gapcut "
-                        "within a step)\n", name[shape], n);
+            std::printf(
+                "nbody %-10s n = %.1f K = 100 dt/tau = 1000: not run (free flight beyond gapcut "
+                "within a step)\n",
+                name[shape], n);
             continue;
           }
           const double dt = ratio * tau;
@@ -466,16 +470,19 @@ TEST_P(NBodyStable, GapErrorAgainstRK4)
             ref.advance(chunk * dt, 0.1, 0.1 * tau);
             want.push_back(ref.gaps(pairs));
           }
-          const auto got = squeeze_test::run_nbody(s0, dt, chunk, chunks, pairs, "stable yes stable_tol 1e-12");
+          const auto got =
+              squeeze_test::run_nbody(s0, dt, chunk, chunks, pairs, "stable yes stable_tol 1e-12");
           ASSERT_FALSE(got.failed) << got.what;
           double err = 0.0;
           for (int c = 0; c < chunks; c++)
             for (std::size_t k = 0; k < pairs.size() / 2; k++)
               err = std::fmax(err, std::fabs(got.gaps[c][k] - want[c][k]));
           const double mom = momentum_ratio(s0, got.v);
-          std::printf("nbody %-10s n = %.1f K = %-3g start %-12s dt/tau = %-6g: max gap error %.2e, min gap "
+          std::printf("nbody %-10s n = %.1f K = %-3g start %-12s dt/tau = %-6g: max gap error "
+                      "%.2e, min gap "
                       "%.4f, |P| / sum m|v| %.1e\n",
-                      name[shape], n, rg.K, start ? "quasi-static" : "rest", ratio, err, got.min_gap, mom);
+                      name[shape], n, rg.K, start ? "quasi-static" : "rest", ratio, err,
+                      got.min_gap, mom);
           EXPECT_GT(got.min_gap, 0.0);
           EXPECT_LE(mom, 1e-11);    // rounding, summed over the steps
           // backward Euler's first-order error: measured up to 1.3e-3 per unit of dt / tau at
@@ -497,9 +504,11 @@ TEST(NBodyStableEnergy, LubricationNeverRaisesTheKineticEnergy)
     std::uniform_real_distribution<double> U(-1, 1);
     for (auto &v : s.v) v = 1e-2 * U(rng);
     const double tau = tau_of(quasi_static(s));
-    const auto got = squeeze_test::run_nbody(s, 100 * tau, 50, 2, s.close_pairs(0.2), "stable yes", true);
+    const auto got =
+        squeeze_test::run_nbody(s, 100 * tau, 50, 2, s.close_pairs(0.2), "stable yes", true);
     ASSERT_FALSE(got.failed) << got.what;
-    std::printf("chain 7 n = %.1f dt = 100 tau: largest lubrication power / sum |F v| = %.2e\n", n, got.max_power);
+    std::printf("chain 7 n = %.1f dt = 100 tau: largest lubrication power / sum |F v| = %.2e\n", n,
+                got.max_power);
     EXPECT_LE(got.max_power, 1e-9) << "n=" << n;
   }
 }
@@ -527,13 +536,16 @@ TEST(NBodyStableHeld, FrozenFloorStaysPut)
     if (way == 0)
       for (int k = 0; k < 9; k++) s.held[k] = 1;    // outside fix nve
     else
-      extra = {"group floor id 1:9", way == 1 ? "fix hold floor setforce 0.0 0.0 0.0" : "fix hold floor freeze"};
+      extra = {"group floor id 1:9",
+               way == 1 ? "fix hold floor setforce 0.0 0.0 0.0" : "fix hold floor freeze"};
     const auto pairs = s.close_pairs(0.2);
     const double tau = tau_of(quasi_static(s));
     const auto got = squeeze_test::run_nbody(s, 5 * tau, 10, 2, pairs, "stable yes", false, extra);
     ASSERT_FALSE(got.failed) << got.what;
-    for (int k = 0; k < 27; k++) EXPECT_EQ(got.x[k], s.x[k]) << "way " << way << " floor coordinate " << k;
-    for (int k = 9; k < 18; k++) EXPECT_LT(got.x[3 * k + 2], s.x[3 * k + 2]) << "way " << way;    // pushed down
+    for (int k = 0; k < 27; k++)
+      EXPECT_EQ(got.x[k], s.x[k]) << "way " << way << " floor coordinate " << k;
+    for (int k = 9; k < 18; k++)
+      EXPECT_LT(got.x[3 * k + 2], s.x[3 * k + 2]) << "way " << way;    // pushed down
     EXPECT_GT(got.min_gap, 0.0);
   }
 }
@@ -562,7 +574,8 @@ TEST(NBodyStableVirial, SteadyLoadVirialIsTheCarriedLoad)
       ASSERT_FALSE(got.failed) << got.what;
       const double r12 = got.x[3] - got.x[0], r23 = got.x[6] - got.x[3];
       const double want = r12 + r23;
-      std::printf("virial n = %.1f %-10s: W_xx = %.8f, carried loads sum r F = %.8f, -sum stress/atom = %.8f\n",
+      std::printf("virial n = %.1f %-10s: W_xx = %.8f, carried loads sum r F = %.8f, -sum "
+                  "stress/atom = %.8f\n",
                   n, mode.empty() ? "plain" : "stable", w[0], want, -w[1]);
       EXPECT_NEAR(w[0], want, 5e-4 * want) << mode;
       EXPECT_NEAR(-w[1], w[0], 1e-10 * want) << mode;

@@ -299,7 +299,8 @@ double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
           if (speed == 0.0) continue;
           if (F < 0.0) F = -F;
           // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-          const double damping = geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+          const double damping =
+              geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
           const double t = squeeze::relaxation_time(mass[i] * mass[j] / (mass[i] + mass[j]), damping);
           if (t < lmin) lmin = t;
         }
