@@ -136,7 +136,7 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
   // x virial/energy tally x newton. Stable mode in dynamics: no force here; fix SQUEEZE_STABLE
   // adds the implicit ones (stable_step) once every other force is known.
-#define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON)   \
+#define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON)                                               \
   if (!implicit_now()) eval<KIND, POW, EV, NEWTON>();
 #define SQUEEZE_DISPATCH_FLAGS(KIND, POW)                \
   if (evflag) {                                          \
@@ -189,7 +189,8 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   }
 }
 
-template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void PairSqueezePowerlaw::eval()
+template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+void PairSqueezePowerlaw::eval()
 {
   const double dt = update->dt;
   const double *const *const x = atom->x;
@@ -271,7 +272,10 @@ struct PairComm {
   {
     if (newton) pair->comm_array(data, width, false);    // newton off: no ghost terms made
   }
-  void sum(double *data, int count) { MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world); }
+  void sum(double *data, int count)
+  {
+    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
+  }
 };
 }    // namespace
 
@@ -284,7 +288,8 @@ void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
   comm_ptr = nullptr;
 }
 
-int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/,
+                                           int * /*pbc*/)
 {
   const int w = comm_width;
   for (int k = 0; k < n; k++)
@@ -394,7 +399,7 @@ template <FormKind KIND> void PairSqueezePowerlaw::build_implicit_pairs()
 // Called by fix SQUEEZE_STABLE after every other force (and at set-up): the new velocities of
 // the next drift solve one backward-Euler step of all pairs' dampers together; the lubrication
 // forces that produce them through the integrator go into f and the pair virial.
-void PairSqueezePowerlaw::stable_step()
+void PairSqueezePowerlaw::stable_step(int vflag)
 {
   if (!implicit_now()) return;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
@@ -428,11 +433,21 @@ void PairSqueezePowerlaw::stable_step()
     }
   }
   switch (kind) {
-    case FormKind::OCTAVE: build_implicit_pairs<FormKind::OCTAVE>(); break;
-    case FormKind::A5: build_implicit_pairs<FormKind::A5>(); break;
-    case FormKind::A4: build_implicit_pairs<FormKind::A4>(); break;
-    case FormKind::B3: build_implicit_pairs<FormKind::B3>(); break;
-    case FormKind::EXACT: build_implicit_pairs<FormKind::EXACT>(); break;
+  case FormKind::OCTAVE:
+    build_implicit_pairs<FormKind::OCTAVE>();
+    break;
+  case FormKind::A5:
+    build_implicit_pairs<FormKind::A5>();
+    break;
+  case FormKind::A4:
+    build_implicit_pairs<FormKind::A4>();
+    break;
+  case FormKind::B3:
+    build_implicit_pairs<FormKind::B3>();
+    break;
+  case FormKind::EXACT:
+    build_implicit_pairs<FormKind::EXACT>();
+    break;
   }
 
   PairComm pc{this, world, force->newton_pair != 0};
@@ -450,19 +465,25 @@ void PairSqueezePowerlaw::stable_step()
   if (!st.converged || st.guard_violations) {
     ++stat_unconverged;
     if (comm->me == 0 && warned_unconverged < 10)
-      error->warning(FLERR,
-                     "pair squeeze/powerlaw: stable step {} did not converge: relative residual {:.3g} "
-                     "after {} Newton iterations (stable_tol {:.3g}, stable_iter {}), {} pairs closing "
-                     "below half the gap floor; raise stable_iter or reduce the time step{}",
-                     update->ntimestep, st.residual, st.newton, stable_tol, stable_iter, st.guard_violations,
-                     warned_unconverged == 9 ? " (further warnings of this run suppressed)" : "");
+      error->warning(
+          FLERR,
+          "pair squeeze/powerlaw: stable step {} did not converge: relative residual {:.3g} "
+          "after {} Newton iterations (stable_tol {:.3g}, stable_iter {}), {} pairs closing "
+          "below half the gap floor; raise stable_iter or reduce the time step{}",
+          update->ntimestep, st.residual, st.newton, stable_tol, stable_iter, st.guard_violations,
+          warned_unconverged == 9 ? " (further warnings of this run suppressed)" : "");
     ++warned_unconverged;
   }
 
   // the implicit pair forces into f (held components keep what their fix set) and the virial
   fimpl.assign(n3, 0.0);
   Pair *top = force->pair;
-  const bool vglobal = top->vflag_global != 0, vatom = top->vflag_atom != 0 && top->vatom;
+  // the integrator's virial request of this step (the pair's own fdotr flag is cleared once
+  // compute() has taken f . r, before these forces existed); per atom: vatom, and cvatom for
+  // centroid stress where the top-level pair style keeps one
+  const bool vglobal = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
+  const bool vatom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
+  const bool cvatom = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
   for (const auto &q : ipairs) {
     double fc[3];
     for (int d = 0; d < 3; d++) {
@@ -470,7 +491,7 @@ void PairSqueezePowerlaw::stable_step()
       fimpl[3 * q.i + d] += fc[d];
       if (q.to_j) fimpl[3 * q.j + d] -= fc[d];
     }
-    if (vglobal || vatom) {
+    if (vglobal || vatom || cvatom) {
       double del[3];
       for (int d = 0; d < 3; d++) del[d] = atom->x[q.i][d] - atom->x[q.j][d];
       const double w6[6] = {del[0] * fc[0], del[1] * fc[1], del[2] * fc[2],
@@ -481,6 +502,12 @@ void PairSqueezePowerlaw::stable_step()
         for (int c = 0; c < 6; c++) {
           top->vatom[q.i][c] += 0.5 * w6[c];
           if (q.to_j) top->vatom[q.j][c] += 0.5 * w6[c];
+        }
+      if (cvatom)
+        for (int c = 0; c < 9; c++) {
+          const double w = 0.5 * w6[c < 6 ? c : c - 3];    // central force: symmetric tensor
+          top->cvatom[q.i][c] += w;
+          if (q.to_j) top->cvatom[q.j][c] += w;
         }
     }
   }
@@ -495,12 +522,13 @@ void PairSqueezePowerlaw::report_solver()
 {
   if (!stable || stat_solves == 0) return;
   if (comm->me == 0)
-    utils::logmesg(lmp,
-                   "pair squeeze/powerlaw: step {}: stable mode: {} solves, Newton iterations {:.3g} per "
-                   "solve (max {}), CG iterations {:.3g} per solve, largest relative residual {:.3g}{}\n",
-                   update->ntimestep, stat_solves, double(stat_newton) / stat_solves, stat_newton_max,
-                   double(stat_cg) / stat_solves, stat_residual_max,
-                   stat_unconverged ? fmt::format(", {} not converged", stat_unconverged) : std::string());
+    utils::logmesg(
+        lmp,
+        "pair squeeze/powerlaw: step {}: stable mode: {} solves, Newton iterations {:.3g} per "
+        "solve (max {}), CG iterations {:.3g} per solve, largest relative residual {:.3g}{}\n",
+        update->ntimestep, stat_solves, double(stat_newton) / stat_solves, stat_newton_max,
+        double(stat_cg) / stat_solves, stat_residual_max,
+        stat_unconverged ? fmt::format(", {} not converged", stat_unconverged) : std::string());
   stat_solves = stat_newton = stat_cg = stat_unconverged = stat_guard = 0;
   stat_newton_max = 0;
   stat_residual_max = 0.0;
@@ -536,11 +564,13 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
       squeeze::PairGeometry geo;
       const double mi = mass_of(i), mj = mass_of(j);
       const double stop = capping ? squeeze::stop_rate_for(p, mi, mj, update->dt) : 0.0;
-      const double F = std::fabs(squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo, stop));
+      const double F = std::fabs(
+          squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo, stop));
       const double speed = std::fabs(geo.vn);
       if (speed == 0.0) continue;
       // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-      const double damping = geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      const double damping =
+          geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
       tau = std::fmin(tau, squeeze::relaxation_time(mi * mj / (mi + mj), damping));
     }
   }
@@ -721,22 +751,26 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
     } else if (key == "stable_tol") {
       stable_tol = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(stable_tol > 0.0 && stable_tol < 1.0))
-        error->all(FLERR, "pair_style squeeze/powerlaw: stable_tol must be in (0, 1), got {}", arg[iarg + 1]);
+        error->all(FLERR, "pair_style squeeze/powerlaw: stable_tol must be in (0, 1), got {}",
+                   arg[iarg + 1]);
     } else if (key == "stable_iter") {
       stable_iter = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (stable_iter < 1)
-        error->all(FLERR, "pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got {}",
-                   arg[iarg + 1]);
+        error->all(
+            FLERR,
+            "pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got {}",
+            arg[iarg + 1]);
     } else if (key == "check") {
       check_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (check_every < 0)
         error->all(FLERR, "pair_style squeeze/powerlaw: check must be >= 0 steps (0: at set-up only), got {}",
                    check_every);
     } else {
-      error->all(FLERR,
-                 "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE, form NAME, "
-                 "stable yes/no, stable_tol X, stable_iter N or check N",
-                 key);
+      error->all(
+          FLERR,
+          "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE, form NAME, "
+          "stable yes/no, stable_tol X, stable_iter N or check N",
+          key);
     }
     iarg += 2;
   }
@@ -978,10 +1012,11 @@ void PairSqueezePowerlaw::init_style()
   if (stable) {
     // minimisation: plain forces (compute() adds them; the fix acts in dynamics only)
     if (utils::strmatch(update->integrate_style, "^respa"))
-      error->all(FLERR,
-                 "pair_style squeeze/powerlaw: stable yes cannot be combined with run_style {}: the "
-                 "implicit step needs every force of the step at once; use run_style verlet",
-                 update->integrate_style);
+      error->all(
+          FLERR,
+          "pair_style squeeze/powerlaw: stable yes cannot be combined with run_style {}: the "
+          "implicit step needs every force of the step at once; use run_style verlet",
+          update->integrate_style);
     modify->add_fix("SQUEEZE_STABLE all SQUEEZE_STABLE");
     find_holding_fixes();
     warned_unconverged = 0;

@@ -49,11 +49,11 @@ namespace squeeze {
 ------------------------------------------------------------------------- */
 
 struct DamperLaw {
-  double A = 0.0;       // force per unit speed^n (prefactor f(n, c) B^(n+3) / s0^(2n+1))
-  double n = 1.0;       // flow index
+  double A = 0.0;    // force per unit speed^n (prefactor f(n, c) B^(n+3) / s0^(2n+1))
+  double n = 1.0;    // flow index
   double vreg = 0.0;    // linear law below this speed
-  double lin = 0.0;     // A vreg^(n-1): slope of the linear law
-  double d_off = 0.0;   // A vreg^(n+1) (1/2 - 1/(n+1)): makes D continuous at vreg
+  double lin = 0.0;    // A vreg^(n-1): slope of the linear law
+  double d_off = 0.0;    // A vreg^(n+1) (1/2 - 1/(n+1)): makes D continuous at vreg
 };
 
 SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg)
@@ -103,33 +103,42 @@ SQUEEZE_FUNCTION double damper_potential(const DamperLaw &L, double V)
   return L.A * damper_pow(s, L.n) * s / (L.n + 1.0) + L.d_off;
 }
 
+// D(V) from F = damper_force(L, V), without a second power: |F| |V| / (n+1) + d_off above vreg
+SQUEEZE_FUNCTION double damper_potential_from_force(const DamperLaw &L, double V, double F)
+{
+  const double s = std::fabs(V);
+  if (s < L.vreg) return 0.5 * L.lin * s * s;
+  return std::fabs(F) * s / (L.n + 1.0) + L.d_off;
+}
+
 /* ----------------------------------------------------------------------
    The coupled solve
 ------------------------------------------------------------------------- */
 
 struct ImplicitPair {
-  int i = 0, j = 0;          // local atom indices; j may be a ghost
-  int to_j = 1;              // 1: this rank adds the pair's terms to j (j owned, or newton on)
-  double weight = 1.0;       // the pair's share in global sums: 1/2 where two ranks hold it
-  double e[3] = {0, 0, 0};   // unit normal (x_i - x_j) / r
+  int i = 0, j = 0;    // local atom indices; j may be a ghost
+  int to_j = 1;    // 1: this rank adds the pair's terms to j (j owned, or newton on)
+  double weight = 1.0;    // the pair's share in global sums: 1/2 where two ranks hold it
+  double e[3] = {0, 0, 0};    // unit normal (x_i - x_j) / r
   DamperLaw law;
-  double vstar = 0.0;        // approach speed that the other forces alone give
-  double v_max = INFINITY;   // gap guard: target bound on V (INFINITY: no guard)
-  double v_accept = INFINITY;// gap guard: accepted bound on V
-  double rho = 0.0;          // gap guard: penalty
-  double lambda = 0.0;       // gap guard: multiplier
-  double k_cap = INFINITY;   // largest slope used in the Newton matrix
+  double vstar = 0.0;    // approach speed that the other forces alone give
+  double v_max = INFINITY;    // gap guard: target bound on V (INFINITY: no guard)
+  double v_accept = INFINITY;    // gap guard: accepted bound on V
+  double rho = 0.0;    // gap guard: penalty
+  double lambda = 0.0;    // gap guard: multiplier
+  double k_cap = INFINITY;    // largest slope used in the Newton matrix
   // per iterate
-  double speed = 0.0;        // V at the current iterate
-  double slope = 0.0;        // Newton matrix entry of the pair: capped dF/dV + guard
-  double force = 0.0;        // F(V) + guard force: > 0 repulsive; the result
+  double speed = 0.0;    // V at the current iterate
+  double last_speed = 0.0;    // V at the iterate before (n < 1: sign changes)
+  double slope = 0.0;    // Newton matrix entry of the pair: capped dF/dV + guard
+  double force = 0.0;    // F(V) + guard force: > 0 repulsive; the result
 };
 
 struct ImplicitSettings {
-  double tol = 1e-10;     // relative residual |grad Phi| / (|m u / dt| + |sum of pair forces|)
+  double tol = 1e-10;    // relative residual |grad Phi| / (|m u / dt| + |sum of pair forces|)
   int max_newton = 50;    // Newton iterations per guard round
-  int max_cg = 2000;      // CG iterations per Newton system
-  int max_guard = 30;     // guard rounds (multiplier updates)
+  int max_cg = 2000;    // CG iterations per Newton system
+  int max_guard = 30;    // guard rounds (multiplier updates)
 };
 
 struct ImplicitStats {
@@ -158,7 +167,8 @@ SQUEEZE_FUNCTION double guard_potential(const ImplicitPair &p, double V)
 // (the free atom's mass where the other is held): the gap guard while the gap is above the floor
 // (penalty rho = 100 mu / dt: stiff against the pair's inertia, mild for CG), and the cap of the
 // Newton matrix, 1e12 mu / dt, far above any slope that changes the step.
-SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, double mu, double dt)
+SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, double mu,
+                                     double dt)
 {
   p.k_cap = 1e12 * mu / dt;
   if (gap > floor) {
@@ -176,9 +186,11 @@ SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, 
    mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one. u[3 nall]: on entry the initial
    guess (held entries 0; ghosts are filled here), on return the solution. */
 template <class Comm> class ImplicitSolver {
- public:
-  ImplicitSolver(std::vector<ImplicitPair> &pairs_, int nlocal_, int nall_, const double *mdt_, Comm &comm_) :
-      pairs(pairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_)
+public:
+  ImplicitSolver(std::vector<ImplicitPair> &pairs_, int nlocal_, int nall_, const double *mdt_,
+                 Comm &comm_) :
+      pairs(pairs_),
+      nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_)
   {
   }
 
@@ -200,11 +212,24 @@ template <class Comm> class ImplicitSolver {
       line_values(zero, zero, 0.0, phi_zero, d_zero);
       if (phi_zero < phi_guess) u.swap(zero);
     }
+    // speed scale of the scene: RMS over the pairs of the approach speeds that v* and u give
+    {
+      double sums[2] = {0, 0};
+      for (const auto &q : pairs) {
+        const double V = q.vstar + approach(q, u.data());
+        sums[0] += q.weight * (q.vstar * q.vstar + V * V);
+        sums[1] += 2.0 * q.weight;
+      }
+      comm.sum(sums, 2);
+      speed_floor = sums[1] > 0.0 ? 1e-3 * std::sqrt(sums[0] / sums[1]) : 0.0;
+      last_residual = 1.0;
+    }
     for (int round = 0; round <= set.max_guard; ++round) {
       st.guard_rounds = round;
       bool done = false;
       for (int it = 0; it < set.max_newton; ++it) {
         st.residual = gradient(u);
+        last_residual = st.residual;
         if (st.residual <= set.tol) {
           done = true;
           break;
@@ -234,12 +259,14 @@ template <class Comm> class ImplicitSolver {
     return st;
   }
 
- private:
+private:
   std::vector<ImplicitPair> &pairs;
   const int nlocal, nall;
   const double *mdt;
   Comm &comm;
   std::vector<double> g, p, r, z, d, q, x, block;
+  double speed_floor = 0.0;    // n < 1: the Newton matrix takes dF/dV at no lower speed (times
+  double last_residual = 1.0;    // the relative residual of the last iterate)
 
   static double approach(const ImplicitPair &q, const double *w)
   {
@@ -256,7 +283,24 @@ template <class Comm> class ImplicitSolver {
       const double V = q.vstar + approach(q, u.data());
       q.speed = V;
       q.force = damper_force(q.law, V) + guard_force(q, V);
-      double k = damper_slope(q.law, V);
+      // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
+      // near zero flip its sign from one iterate to the next (sqrt-like), or get trapped there.
+      // Far from the solution (relative residual above 1e-2), and for a pair whose speed changed
+      // sign since the last iterate, the Newton matrix takes the secant slope F / V instead,
+      // which is larger than dF/dV for n < 1 and never reverses a pair's speed in the model (a
+      // Picard step); otherwise dF/dV (quadratic convergence). Both with a floor on the speed,
+      // 1e-3 of the RMS approach speed of all pairs times the residual.
+      const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
+      const double Vm = std::fabs(V) < floor_now ? floor_now : std::fabs(V);
+      double k;
+      if (q.law.n < 1.0) {
+        // the secant also for a pair whose speed changed sign since the last iterate
+        const bool secant = last_residual > 1e-2 || !(V * q.last_speed > 0.0);
+        k = secant ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
+      } else {
+        k = damper_slope(q.law, V);
+      }
+      q.last_speed = V;
       if (!(k <= q.k_cap)) k = q.k_cap;
       if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) k += q.rho;
       q.slope = k;
@@ -304,7 +348,8 @@ template <class Comm> class ImplicitSolver {
     block.assign(6 * static_cast<std::size_t>(nall), 0.0);
     for (const auto &q : pairs) {
       const double *e = q.e;
-      const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2], e[0] * e[1], e[0] * e[2], e[1] * e[2]};
+      const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
+                           e[0] * e[1], e[0] * e[2], e[1] * e[2]};
       for (int c = 0; c < 6; c++) {
         block[6 * q.i + c] += q.slope * b[c];
         if (q.to_j) block[6 * q.j + c] += q.slope * b[c];
@@ -409,16 +454,17 @@ template <class Comm> class ImplicitSolver {
   }
 
   // Phi(u + alpha w) and its derivative in alpha (u, w with ghosts)
-  void line_values(const std::vector<double> &u, const std::vector<double> &w, double alpha, double &phi,
-                   double &dphi)
+  void line_values(const std::vector<double> &u, const std::vector<double> &w, double alpha,
+                   double &phi, double &dphi)
   {
     double s[2] = {0, 0};
     for (const auto &qq : pairs) {
       const double Vu = qq.vstar + approach(qq, u.data());
       const double dV = approach(qq, w.data());
       const double V = Vu + alpha * dV;
-      s[0] += qq.weight * (damper_potential(qq.law, V) + guard_potential(qq, V));
-      s[1] += qq.weight * (damper_force(qq.law, V) + guard_force(qq, V)) * dV;
+      const double F = damper_force(qq.law, V);
+      s[0] += qq.weight * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
+      s[1] += qq.weight * (F + guard_force(qq, V)) * dV;
     }
     for (int k = 0; k < 3 * nlocal; k++) {
       if (mdt[k] == 0.0) continue;
@@ -431,17 +477,37 @@ template <class Comm> class ImplicitSolver {
     dphi = s[1];
   }
 
-  // step length along p: the Newton step where it decreases Phi enough (Armijo) or where Phi is
-  // still descending there (convexity: then Phi fell); otherwise a secant step on dPhi/dalpha
-  // towards the minimum. The derivative test holds where rounding hides Phi's decrease near the
-  // solution.
+  // step length along p. Phi is convex along the line, so its derivative tells on which side of
+  // the minimum a point lies. The Newton step is taken where Phi is still descending there
+  // (then Phi fell) or falls enough (Armijo); where it is still descending, the step is also
+  // stretched (x4) while it descends: the Newton matrix overestimates dF/dV of a pair whose
+  // speed crosses zero for n < 1, and its steps are then short. Where the Newton step passed the
+  // minimum, secant steps on dPhi/dalpha go back. The derivative, a sum without cancellation,
+  // still decides where rounding hides Phi's decrease near the solution.
   double line_search(const std::vector<double> &u)
   {
-    double phi0, d0;
-    line_values(u, p, 0.0, phi0, d0);
+    // the slope at 0 is grad Phi . p (g is the gradient at u); Phi(u) only where Armijo needs it
+    double d0 = 0.0;
+    for (int k = 0; k < 3 * nlocal; k++) d0 += g[k] * p[k];
+    comm.sum(&d0, 1);
     if (!(d0 < 0.0)) return 0.0;
     double alpha = 1.0, phi, dphi;
     line_values(u, p, alpha, phi, dphi);
+    if (dphi < 0.0) {
+      double lo = alpha, dlo = dphi;
+      for (int k = 0; k < 12 && dphi < 0.0; ++k) {
+        lo = alpha;
+        dlo = dphi;
+        alpha *= 4.0;
+        line_values(u, p, alpha, phi, dphi);
+      }
+      if (dphi < 0.0) return alpha;
+      const double next = lo + (alpha - lo) * dlo / (dlo - dphi);    // secant root in (lo, alpha)
+      line_values(u, p, next, phi, dphi);
+      return dphi <= 0.0 ? next : lo;
+    }
+    double phi0, slope0;
+    line_values(u, p, 0.0, phi0, slope0);
     for (int k = 0; k < 60; ++k) {
       if (dphi <= 0.0 || phi <= phi0 + 1e-4 * alpha * d0) return alpha;
       double next = alpha * d0 / (d0 - dphi);    // root of the secant of dPhi on [0, alpha]

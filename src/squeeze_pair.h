@@ -129,8 +129,8 @@ SQUEEZE_FUNCTION double stop_rate_for(const PairParams &p, double mi, double mj,
 // Stable mode (squeeze_implicit.h): the pair's damper at its frozen gap, F = A |V|^n above vreg.
 // A is the force at unit approach speed of the plain power law; geo gets the geometry.
 template <FormKind KIND>
-SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, double radi, double radj,
-                                                PairGeometry &geo)
+SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, double radi,
+                                                double radj, PairGeometry &geo)
 {
   geo.rinv = 1.0 / r;
   geo.vn = 0.0;

@@ -114,7 +114,7 @@ set_tests_properties(SqueezeUnits PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
 # the command lines of README and the doc page, as written; the main example
 add_test(NAME SqueezeDocCommands
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/doc_commands.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
-                 ${CMAKE_BINARY_DIR}/doc-commands)
+                 ${CMAKE_BINARY_DIR}/doc-commands ${SQUEEZE_LMP_EXE})
 set_tests_properties(SqueezeDocCommands PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
 add_test(NAME ExampleTwoSpheres COMMAND bash ${PROJECT_SOURCE_DIR}/examples/two-spheres/run.sh ${SQUEEZE_LMP_EXE})
 set_tests_properties(ExampleTwoSpheres PROPERTIES ENVIRONMENT

@@ -4,9 +4,10 @@
 #  - every LAMMPS snippet (README's "Example:" block, each group of the doc page's Examples) in a
 #    deck of four spheres closing in on each other through gaps of 0.02, dt = 1e-4: LAMMPS must
 #    end without error, keep all atoms and lose kinetic energy (the film only dissipates)
-# Usage: doc_commands.sh ROOT BUILD WORK      SPDX-License-Identifier: GPL-2.0-or-later
+# Usage: doc_commands.sh ROOT BUILD WORK [LMP]  (LMP default BUILD/lmp)
+# SPDX-License-Identifier: GPL-2.0-or-later
 set -euo pipefail
-root=$1 build=$2 work=$3
+root=$1 build=$2 work=$3 lmp=${4:-$2/lmp}
 rm -rf "$work" && mkdir -p "$work" && cd "$work"
 ln -s "$build" build
 status=0
@@ -62,7 +63,7 @@ thermo 500
 run 3000
 DECK
   } > "$deck"
-  if ! "$build/lmp" -in "$deck" -log "$snippet.log" -screen none -echo none; then
+  if ! "$lmp" -in "$deck" -log "$snippet.log" -screen none -echo none; then
     fail "$snippet: LAMMPS stopped"; tail -n 5 "$snippet.log"; continue
   fi
   # kinetic energy at the first and last thermo line, four atoms kept
