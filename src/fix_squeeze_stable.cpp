@@ -12,7 +12,10 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-FixSqueezeStable::FixSqueezeStable(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg), pair(nullptr) {}
+FixSqueezeStable::FixSqueezeStable(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), pair(nullptr)
+{
+}
 
 int FixSqueezeStable::setmask()
 {
@@ -21,8 +24,10 @@ int FixSqueezeStable::setmask()
 
 void FixSqueezeStable::init()
 {
-  pair = dynamic_cast<PairSqueezePowerlaw *>(force->pair_match("squeeze/powerlaw", 0, 0));
-  if (!pair) error->all(FLERR, "fix SQUEEZE_STABLE is internal to pair_style squeeze/powerlaw ... stable yes");
+  if (!pair)
+    error->all(FLERR,
+               "fix SQUEEZE_STABLE is internal to pair_style squeeze/powerlaw ... stable yes: the "
+               "pair style creates it");
 }
 
 void FixSqueezeStable::setup(int vflag)

@@ -28,6 +28,7 @@ class FixSqueezeStable : public Fix {
   void init() override;
   void setup(int) override;
   void post_force(int) override;
+  void attach(class PairSqueezePowerlaw *owner) { pair = owner; }
 
  private:
   class PairSqueezePowerlaw *pair;

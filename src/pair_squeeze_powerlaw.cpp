@@ -16,6 +16,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_deform.h"
+#include "fix_squeeze_stable.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -37,11 +38,12 @@ using namespace LAMMPS_NS;
 using squeeze::FilmMode;
 using squeeze::FormKind;
 
-static constexpr const char *DEFAULT_FILE = "squeeze-default.sqz";       // OCTAVE, n = 0:3:0.05
-static constexpr const char *PAPER_A5_FILE = "squeeze-paper-A5.sqz";     // A5, n = 0:1.5:0.1
+static constexpr const char *DEFAULT_FILE = "squeeze-default.sqz";      // OCTAVE, n = 0:3:0.05
+static constexpr const char *PAPER_A5_FILE = "squeeze-paper-A5.sqz";    // A5, n = 0:1.5:0.1
 
 static const char cite_squeeze_powerlaw[] =
-    "pair squeeze/powerlaw command: the force (Xu, Huang, Li 2002) and its fits (Huang, Xu 2002)\n\n"
+    "pair squeeze/powerlaw command: the force (Xu, Huang, Li 2002) and its fits (Huang, Xu "
+    "2002)\n\n"
     "@Article{Xu2002,\n"
     " author = {Yong Xu and Wenbin Huang and Hongyan Li},\n"
     " title = {Normal viscous force of squeeze flow of power-law fluid between spheres},\n"
@@ -83,13 +85,13 @@ PairSqueezePowerlaw::~PairSqueezePowerlaw()
 {
   // the summary at the end of the simulation (the pair style outlives its runs)
   if (!copymode && outside_all > 0.0 && comm->me == 0)
-    utils::logmesg(lmp,
-                   "pair squeeze/powerlaw: in all runs {:.0f} pair evaluations of form {} fell "
-                   "outside its c range [{}, {}] (c seen from {:.4g} to {:.4g}); f was continued there\n",
-                   outside_all, squeeze::form_name(kind), file.c_min, file.c_max, outside_cmin,
-                   outside_cmax);
+    utils::logmesg(
+        lmp,
+        "pair squeeze/powerlaw: in all runs {:.0f} pair evaluations of form {} fell "
+        "outside its c range [{}, {}] (c seen from {:.4g} to {:.4g}); f was continued there\n",
+        outside_all, squeeze::form_name(kind), file.c_min, file.c_max, outside_cmin, outside_cmax);
   delete[] pvector;
-  if (!copymode && modify->find_fix("SQUEEZE_STABLE") >= 0) modify->delete_fix("SQUEEZE_STABLE");
+  if (!copymode && modify->find_fix(stable_fix_id()) >= 0) modify->delete_fix(stable_fix_id());
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -136,29 +138,53 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
   // x virial/energy tally x newton. Stable mode in dynamics: no force here; fix SQUEEZE_STABLE
   // adds the implicit ones (stable_step) once every other force is known.
-#define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON)                                               \
+#define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON) \
   if (!implicit_now()) eval<KIND, POW, EV, NEWTON>();
-#define SQUEEZE_DISPATCH_FLAGS(KIND, POW)                \
-  if (evflag) {                                          \
-    if (newton) { SQUEEZE_DISPATCH_MODE(KIND, POW, 1, 1) } \
-    else { SQUEEZE_DISPATCH_MODE(KIND, POW, 1, 0) }        \
-  } else {                                               \
-    if (newton) { SQUEEZE_DISPATCH_MODE(KIND, POW, 0, 1) } \
-    else { SQUEEZE_DISPATCH_MODE(KIND, POW, 0, 0) }        \
+#define SQUEEZE_DISPATCH_FLAGS(KIND, POW)    \
+  if (evflag) {                              \
+    if (newton) {                            \
+      SQUEEZE_DISPATCH_MODE(KIND, POW, 1, 1) \
+    } else {                                 \
+      SQUEEZE_DISPATCH_MODE(KIND, POW, 1, 0) \
+    }                                        \
+  } else {                                   \
+    if (newton) {                            \
+      SQUEEZE_DISPATCH_MODE(KIND, POW, 0, 1) \
+    } else {                                 \
+      SQUEEZE_DISPATCH_MODE(KIND, POW, 0, 0) \
+    }                                        \
   }
-#define SQUEEZE_DISPATCH(KIND)                                                                            \
-  switch (pow_kind) {                                                                                     \
-    case squeeze::PowKind::HALF: SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::HALF); break;             \
-    case squeeze::PowKind::ONE: SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::ONE); break;               \
-    case squeeze::PowKind::THREE_HALVES: SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::THREE_HALVES); break; \
-    case squeeze::PowKind::GENERAL: SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::GENERAL); break;       \
+#define SQUEEZE_DISPATCH(KIND)                                      \
+  switch (pow_kind) {                                               \
+    case squeeze::PowKind::HALF:                                    \
+      SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::HALF);         \
+      break;                                                        \
+    case squeeze::PowKind::ONE:                                     \
+      SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::ONE);          \
+      break;                                                        \
+    case squeeze::PowKind::THREE_HALVES:                            \
+      SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::THREE_HALVES); \
+      break;                                                        \
+    case squeeze::PowKind::GENERAL:                                 \
+      SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::GENERAL);      \
+      break;                                                        \
   }
   switch (kind) {
-    case FormKind::OCTAVE: SQUEEZE_DISPATCH(FormKind::OCTAVE); break;
-    case FormKind::A5: SQUEEZE_DISPATCH(FormKind::A5); break;
-    case FormKind::A4: SQUEEZE_DISPATCH(FormKind::A4); break;
-    case FormKind::B3: SQUEEZE_DISPATCH(FormKind::B3); break;
-    case FormKind::EXACT: SQUEEZE_DISPATCH(FormKind::EXACT); break;
+    case FormKind::OCTAVE:
+      SQUEEZE_DISPATCH(FormKind::OCTAVE);
+      break;
+    case FormKind::A5:
+      SQUEEZE_DISPATCH(FormKind::A5);
+      break;
+    case FormKind::A4:
+      SQUEEZE_DISPATCH(FormKind::A4);
+      break;
+    case FormKind::B3:
+      SQUEEZE_DISPATCH(FormKind::B3);
+      break;
+    case FormKind::EXACT:
+      SQUEEZE_DISPATCH(FormKind::EXACT);
+      break;
   }
 #undef SQUEEZE_DISPATCH
 #undef SQUEEZE_DISPATCH_FLAGS
@@ -172,16 +198,25 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
     tally_outside_range(count, cmin, cmax);
   }
 
-
   if (vflag_fdotr) virial_fdotr_compute();
 
   if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) {
     switch (kind) {
-      case FormKind::OCTAVE: tau_min = smallest_relaxation_time<FormKind::OCTAVE>(); break;
-      case FormKind::A5: tau_min = smallest_relaxation_time<FormKind::A5>(); break;
-      case FormKind::A4: tau_min = smallest_relaxation_time<FormKind::A4>(); break;
-      case FormKind::B3: tau_min = smallest_relaxation_time<FormKind::B3>(); break;
-      case FormKind::EXACT: tau_min = smallest_relaxation_time<FormKind::EXACT>(); break;
+      case FormKind::OCTAVE:
+        tau_min = smallest_relaxation_time<FormKind::OCTAVE>();
+        break;
+      case FormKind::A5:
+        tau_min = smallest_relaxation_time<FormKind::A5>();
+        break;
+      case FormKind::A4:
+        tau_min = smallest_relaxation_time<FormKind::A4>();
+        break;
+      case FormKind::B3:
+        tau_min = smallest_relaxation_time<FormKind::B3>();
+        break;
+      case FormKind::EXACT:
+        tau_min = smallest_relaxation_time<FormKind::EXACT>();
+        break;
     }
     report_stiffness();
     if (!diagnose_next) report_solver();
@@ -227,9 +262,11 @@ void PairSqueezePowerlaw::eval()
       const double reach = radi + radj + p.gapcut;
       if (rsq > reach * reach) continue;
 
-      const double dvdx = (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
+      const double dvdx =
+          (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
       const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, mass_of(i), mass_of(j), dt) : 0.0;
-      const double fpair = squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx, stop);
+      const double fpair =
+          squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx, stop);
       const double fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
       fxtmp += fx;
       fytmp += fy;
@@ -283,8 +320,10 @@ void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
 {
   comm_ptr = data;
   comm_width = width;
-  if (forward) squeeze_compat::forward_comm(comm, this);
-  else squeeze_compat::reverse_comm(comm, this);
+  if (forward)
+    squeeze_compat::forward_comm(comm, this);
+  else
+    squeeze_compat::reverse_comm(comm, this);
   comm_ptr = nullptr;
 }
 
@@ -328,8 +367,10 @@ void PairSqueezePowerlaw::find_holding_fixes()
   set_groups.clear();
   for (int k = 0; k < modify->nfix; k++) {
     Fix *fix = modify->fix[k];
-    if (utils::strmatch(fix->style, "^move")) move_groups |= fix->groupbit;
-    else if (fix->time_integrate) integrate_groups |= fix->groupbit;
+    if (utils::strmatch(fix->style, "^move"))
+      move_groups |= fix->groupbit;
+    else if (fix->time_integrate)
+      integrate_groups |= fix->groupbit;
     if (utils::strmatch(fix->style, "^freeze")) set_groups.emplace_back(fix->groupbit, 7);
     const int comps = squeeze_compat::setforce_components(fix);
     if (comps) set_groups.emplace_back(fix->groupbit, comps);
@@ -433,21 +474,21 @@ void PairSqueezePowerlaw::stable_step(int vflag)
     }
   }
   switch (kind) {
-  case FormKind::OCTAVE:
-    build_implicit_pairs<FormKind::OCTAVE>();
-    break;
-  case FormKind::A5:
-    build_implicit_pairs<FormKind::A5>();
-    break;
-  case FormKind::A4:
-    build_implicit_pairs<FormKind::A4>();
-    break;
-  case FormKind::B3:
-    build_implicit_pairs<FormKind::B3>();
-    break;
-  case FormKind::EXACT:
-    build_implicit_pairs<FormKind::EXACT>();
-    break;
+    case FormKind::OCTAVE:
+      build_implicit_pairs<FormKind::OCTAVE>();
+      break;
+    case FormKind::A5:
+      build_implicit_pairs<FormKind::A5>();
+      break;
+    case FormKind::A4:
+      build_implicit_pairs<FormKind::A4>();
+      break;
+    case FormKind::B3:
+      build_implicit_pairs<FormKind::B3>();
+      break;
+    case FormKind::EXACT:
+      build_implicit_pairs<FormKind::EXACT>();
+      break;
   }
 
   PairComm pc{this, world, force->newton_pair != 0};
@@ -569,8 +610,8 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
       const double speed = std::fabs(geo.vn);
       if (speed == 0.0) continue;
       // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-      const double damping =
-          geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      const double damping = geo.capped ? stop
+                                        : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
       tau = std::fmin(tau, squeeze::relaxation_time(mi * mj / (mi + mj), damping));
     }
   }
@@ -629,13 +670,14 @@ void PairSqueezePowerlaw::tally_outside_range(double count, double cmin, double 
   outside_cmin = std::fmin(outside_cmin, lo);
   outside_cmax = std::fmax(outside_cmax, hi);
   if (!outside_warned && comm->me == 0)
-    error->warning(FLERR,
-                   "pair squeeze/powerlaw: step {}: {:.0f} pair evaluations of form {} outside its "
-                   "c range [{}, {}] of file {} (c from {:.4g} to {:.4g}); there f is continued from "
-                   "the range's end with the exact law's exponents (positive, F monotone in the "
-                   "gap), not fitted; form OCTAVE (the default) is accurate for all c",
-                   update->ntimestep, sum, squeeze::form_name(kind), file.c_min, file.c_max,
-                   coeff_path, lo, hi);
+    error->warning(
+        FLERR,
+        "pair squeeze/powerlaw: step {}: {:.0f} pair evaluations of form {} outside its "
+        "c range [{}, {}] of file {} (c from {:.4g} to {:.4g}); there f is continued from "
+        "the range's end with the exact law's exponents (positive, F monotone in the "
+        "gap), not fitted; form OCTAVE (the default) is accurate for all c",
+        update->ntimestep, sum, squeeze::form_name(kind), file.c_min, file.c_max, coeff_path, lo,
+        hi);
   outside_warned = true;
 }
 
@@ -685,20 +727,23 @@ void PairSqueezePowerlaw::report_stiffness()
   pvector[1] = comm->me == 0 ? dt / tau_min : 0.0;
   const bool moved = !(tau_min <= 2.0 * tau_reported && tau_min >= 0.5 * tau_reported);
   if (comm->me == 0 && moved && std::isfinite(tau_min)) {
-    utils::logmesg(lmp,
-                   "pair squeeze/powerlaw: step {}: smallest pair relaxation time tau_min = {:.4g}; explicit "
-                   "steps are free of overshoot for dt < tau_min and stable for dt < 2 tau_min; "
-                   "dt = {:.4g} = {:.3g} tau_min{}\n",
-                   update->ntimestep, tau_min, dt, dt / tau_min, stable ? " (stable mode on)" : "");
+    utils::logmesg(
+        lmp,
+        "pair squeeze/powerlaw: step {}: smallest pair relaxation time tau_min = {:.4g}; explicit "
+        "steps are free of overshoot for dt < tau_min and stable for dt < 2 tau_min; "
+        "dt = {:.4g} = {:.3g} tau_min{}\n",
+        update->ntimestep, tau_min, dt, dt / tau_min, stable ? " (stable mode on)" : "");
   }
   if (moved) tau_reported = tau_min;
   if (!stable && !dt_warned && dt > tau_min) {
     if (comm->me == 0)
-      error->warning(FLERR,
-                     "pair squeeze/powerlaw: time step {:.4g} is above the smallest pair relaxation time "
-                     "tau_min = {:.4g} at step {} (overshoot above tau_min, instability above 2 tau_min): "
-                     "reduce the time step, raise smin or vreg, or use pair_style squeeze/powerlaw ... stable yes",
-                     dt, tau_min, update->ntimestep);
+      error->warning(
+          FLERR,
+          "pair squeeze/powerlaw: time step {:.4g} is above the smallest pair relaxation time "
+          "tau_min = {:.4g} at step {} (overshoot above tau_min, instability above 2 tau_min): "
+          "reduce the time step, raise smin or vreg, or use pair_style squeeze/powerlaw ... stable "
+          "yes",
+          dt, tau_min, update->ntimestep);
     dt_warned = true;
   }
 }
@@ -711,11 +756,12 @@ void PairSqueezePowerlaw::check_radii_against_cutoff()
   const int *type = atom->type;
   for (int i = 0; i < atom->nlocal; i++)
     if (radius[i] > maxrad[type[i]])
-      error->one(FLERR,
-                 "pair squeeze/powerlaw: atom {} of type {} has radius {}, above the radius {} that the "
-                 "neighbour cutoff was set for at the start of the run; end the run (the next run "
-                 "recomputes the cutoff from the radii present)",
-                 atom->tag[i], type[i], radius[i], maxrad[type[i]]);
+      error->one(
+          FLERR,
+          "pair squeeze/powerlaw: atom {} of type {} has radius {}, above the radius {} that the "
+          "neighbour cutoff was set for at the start of the run; end the run (the next run "
+          "recomputes the cutoff from the radii present)",
+          atom->tag[i], type[i], radius[i], maxrad[type[i]]);
 }
 
 /* ----------------------------------------------------------------------
@@ -734,7 +780,8 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
   int iarg = 0;
   while (iarg < narg) {
     const std::string key = arg[iarg];
-    if (iarg + 1 >= narg) squeeze_compat::missing_args(lmp, FLERR, "pair_style squeeze/powerlaw " + key);
+    if (iarg + 1 >= narg)
+      squeeze_compat::missing_args(lmp, FLERR, "pair_style squeeze/powerlaw " + key);
     if (key == "coeffs") {
       coeff_request = arg[iarg + 1];
     } else if (key == "form") {
@@ -763,8 +810,10 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
     } else if (key == "check") {
       check_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (check_every < 0)
-        error->all(FLERR, "pair_style squeeze/powerlaw: check must be >= 0 steps (0: at set-up only), got {}",
-                   check_every);
+        error->all(
+            FLERR,
+            "pair_style squeeze/powerlaw: check must be >= 0 steps (0: at set-up only), got {}",
+            check_every);
     } else {
       error->all(
           FLERR,
@@ -783,7 +832,8 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
 // $LAMMPS_POTENTIALS; then the data directory of an installed LAMMPS,
 // bin/../share/lammps/potentials (CMake installs ours there). Empty, with the reason in
 // `missing`, where it is in none of them.
-std::string PairSqueezePowerlaw::locate_coefficient_file(const std::string &name, std::string &missing)
+std::string PairSqueezePowerlaw::locate_coefficient_file(const std::string &name,
+                                                         std::string &missing)
 {
   std::string path = utils::get_potential_file_path(name);
   std::string installed;
@@ -802,11 +852,12 @@ std::string PairSqueezePowerlaw::locate_coefficient_file(const std::string &name
   if (path.empty() && !installed.empty() && std::ifstream(installed + "/" + name).good())
     path = installed + "/" + name;
   if (path.empty()) {
-    missing = fmt::format("{} not found: looked in the working directory, in $LAMMPS_POTENTIALS "
-                          "({}) and in {}; set LAMMPS_POTENTIALS to the potentials folder of "
-                          "squeeze-powerlaw or install it (cmake --install)",
-                          name, getenv("LAMMPS_POTENTIALS") ? getenv("LAMMPS_POTENTIALS") : "not set",
-                          installed.empty() ? "bin/../share/lammps/potentials" : installed);
+    missing =
+        fmt::format("{} not found: looked in the working directory, in $LAMMPS_POTENTIALS "
+                    "({}) and in {}; set LAMMPS_POTENTIALS to the potentials folder of "
+                    "squeeze-powerlaw or install it (cmake --install)",
+                    name, getenv("LAMMPS_POTENTIALS") ? getenv("LAMMPS_POTENTIALS") : "not set",
+                    installed.empty() ? "bin/../share/lammps/potentials" : installed);
     return path;
   }
   char resolved[PATH_MAX];
@@ -831,13 +882,16 @@ void PairSqueezePowerlaw::read_coefficients()
 
   std::string name = coeff_request;
   if (name.empty()) {
-    if (!form_given || kind == FormKind::OCTAVE) name = DEFAULT_FILE;
-    else if (kind == FormKind::A5) name = PAPER_A5_FILE;
+    if (!form_given || kind == FormKind::OCTAVE)
+      name = DEFAULT_FILE;
+    else if (kind == FormKind::A5)
+      name = PAPER_A5_FILE;
     else
-      error->all(FLERR,
-                 "pair_style squeeze/powerlaw: no coefficient file ships with form {}; give coeffs FILE "
-                 "(made by: squeeze-fit fit --form {} --n N -o FILE)",
-                 squeeze::form_name(kind), squeeze::form_name(kind));
+      error->all(
+          FLERR,
+          "pair_style squeeze/powerlaw: no coefficient file ships with form {}; give coeffs FILE "
+          "(made by: squeeze-fit fit --form {} --n N -o FILE)",
+          squeeze::form_name(kind), squeeze::form_name(kind));
   }
   // Rank 0 finds and reads the file; every rank parses the same text (the reader's messages
   // name the file and line on every rank, so errors stay error->all).
@@ -853,7 +907,8 @@ void PairSqueezePowerlaw::read_coefficients()
     }
   }
   for (std::string *s : {&path, &text, &missing}) broadcast_string(*s);
-  if (!missing.empty()) error->all(FLERR, "pair_style squeeze/powerlaw: coefficient file {}", missing);
+  if (!missing.empty())
+    error->all(FLERR, "pair_style squeeze/powerlaw: coefficient file {}", missing);
   std::string failure;
   try {
     std::istringstream in(text);
@@ -863,8 +918,10 @@ void PairSqueezePowerlaw::read_coefficients()
   }
   if (!failure.empty()) error->all(FLERR, "pair_style squeeze/powerlaw: {}", failure);
   if (form_given && kind != file.form)
-    error->all(FLERR, "pair_style squeeze/powerlaw: form {} requested, but coefficient file {} holds form {}",
-               squeeze::form_name(kind), path, squeeze::form_name(file.form));
+    error->all(
+        FLERR,
+        "pair_style squeeze/powerlaw: form {} requested, but coefficient file {} holds form {}",
+        squeeze::form_name(kind), path, squeeze::form_name(file.form));
   kind = file.form;
   coeff_path = path;
 }
@@ -902,10 +959,11 @@ const squeeze::FilmForm &PairSqueezePowerlaw::film_form_for(double n)
 void PairSqueezePowerlaw::coeff(int narg, char **arg)
 {
   if (narg < 5)
-    error->all(FLERR,
-               "pair_coeff squeeze/powerlaw: expected I J K n gapcut [film immersed | film radius B | "
-               "film ratio x] [smin S] [vreg V], got {} arguments",
-               narg);
+    error->all(
+        FLERR,
+        "pair_coeff squeeze/powerlaw: expected I J K n gapcut [film immersed | film radius B | "
+        "film ratio x] [smin S] [vreg V], got {} arguments",
+        narg);
   if (!allocated) allocate();
 
   int ilo, ihi, jlo, jhi;
@@ -915,9 +973,12 @@ void PairSqueezePowerlaw::coeff(int narg, char **arg)
   const double K_one = utils::numeric(FLERR, arg[2], false, lmp);
   const double n_one = utils::numeric(FLERR, arg[3], false, lmp);
   const double gapcut_one = utils::numeric(FLERR, arg[4], false, lmp);
-  if (!(K_one >= 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: consistency K must be >= 0, got {}", K_one);
-  if (!(n_one >= 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: flow index n must be >= 0, got {}", n_one);
-  if (!(gapcut_one > 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: gapcut must be > 0, got {}", gapcut_one);
+  if (!(K_one >= 0.0))
+    error->all(FLERR, "pair_coeff squeeze/powerlaw: consistency K must be >= 0, got {}", K_one);
+  if (!(n_one >= 0.0))
+    error->all(FLERR, "pair_coeff squeeze/powerlaw: flow index n must be >= 0, got {}", n_one);
+  if (!(gapcut_one > 0.0))
+    error->all(FLERR, "pair_coeff squeeze/powerlaw: gapcut must be > 0, got {}", gapcut_one);
 
   int mode = static_cast<int>(FilmMode::IMMERSED);
   double fvalue = 0.0, smin_one = -1.0, vreg_one = VREG_DEFAULT;    // smin -1: default
@@ -932,32 +993,43 @@ void PairSqueezePowerlaw::coeff(int narg, char **arg)
         mode = static_cast<int>(FilmMode::IMMERSED);
         iarg += 2;
       } else if (how == "radius" || how == "ratio") {
-        if (iarg + 2 >= narg) squeeze_compat::missing_args(lmp, FLERR, "pair_coeff squeeze/powerlaw film " + how);
+        if (iarg + 2 >= narg)
+          squeeze_compat::missing_args(lmp, FLERR, "pair_coeff squeeze/powerlaw film " + how);
         fvalue = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
-        if (!(fvalue > 0.0)) error->all(FLERR, "pair_coeff squeeze/powerlaw: film {} must be > 0, got {}", how, fvalue);
+        if (!(fvalue > 0.0))
+          error->all(FLERR, "pair_coeff squeeze/powerlaw: film {} must be > 0, got {}", how,
+                     fvalue);
         mode = static_cast<int>(how == "radius" ? FilmMode::RADIUS : FilmMode::RATIO);
         iarg += 3;
       } else {
-        error->all(FLERR, "pair_coeff squeeze/powerlaw: film {}: expected immersed, radius B or ratio x", how);
+        error->all(FLERR,
+                   "pair_coeff squeeze/powerlaw: film {}: expected immersed, radius B or ratio x",
+                   how);
       }
     } else if (key == "smin") {
-      if (iarg + 1 >= narg) squeeze_compat::missing_args(lmp, FLERR, "pair_coeff squeeze/powerlaw smin");
+      if (iarg + 1 >= narg)
+        squeeze_compat::missing_args(lmp, FLERR, "pair_coeff squeeze/powerlaw smin");
       smin_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(smin_one >= 0.0 && smin_one <= gapcut_one))
-        error->all(FLERR, "pair_coeff squeeze/powerlaw: smin must be in [0, gapcut = {}], got {}", gapcut_one, smin_one);
+        error->all(FLERR, "pair_coeff squeeze/powerlaw: smin must be in [0, gapcut = {}], got {}",
+                   gapcut_one, smin_one);
       iarg += 2;
     } else if (key == "vreg") {
-      if (iarg + 1 >= narg) squeeze_compat::missing_args(lmp, FLERR, "pair_coeff squeeze/powerlaw vreg");
+      if (iarg + 1 >= narg)
+        squeeze_compat::missing_args(lmp, FLERR, "pair_coeff squeeze/powerlaw vreg");
       if (strcmp(arg[iarg + 1], "auto") == 0) {
         vreg_one = VREG_AUTO;
       } else {
         vreg_one = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
         if (!(vreg_one >= 0.0))
-          error->all(FLERR, "pair_coeff squeeze/powerlaw: vreg must be >= 0 or auto, got {}", vreg_one);
+          error->all(FLERR, "pair_coeff squeeze/powerlaw: vreg must be >= 0 or auto, got {}",
+                     vreg_one);
       }
       iarg += 2;
     } else {
-      error->all(FLERR, "pair_coeff squeeze/powerlaw: unknown keyword {}, expected film, smin or vreg", key);
+      error->all(FLERR,
+                 "pair_coeff squeeze/powerlaw: unknown keyword {}, expected film, smin or vreg",
+                 key);
     }
   }
 
@@ -986,13 +1058,19 @@ void PairSqueezePowerlaw::coeff(int narg, char **arg)
 void PairSqueezePowerlaw::init_style()
 {
   if (!atom->radius_flag)
-    error->all(FLERR, "pair squeeze/powerlaw requires atom attribute radius (atom_style sphere), atom style {} has none",
+    error->all(FLERR,
+               "pair squeeze/powerlaw requires atom attribute radius (atom_style sphere), atom "
+               "style {} has none",
                atom->atom_style);
   if (comm->ghost_velocity == 0)
-    error->all(FLERR, "pair squeeze/powerlaw requires ghost atoms to carry velocities: add 'comm_modify vel yes'");
+    error->all(FLERR,
+               "pair squeeze/powerlaw requires ghost atoms to carry velocities: add 'comm_modify "
+               "vel yes'");
 
   if (!atom->rmass_flag && !atom->mass_setflag)
-    error->all(FLERR, "pair squeeze/powerlaw needs per-atom or per-type masses (for its relaxation times)");
+    error->all(
+        FLERR,
+        "pair squeeze/powerlaw needs per-atom or per-type masses (for its relaxation times)");
 
   squeeze_compat::request_half_list(this, neighbor, instance_me);
 
@@ -1008,7 +1086,7 @@ void PairSqueezePowerlaw::init_style()
   }
 
   // stable mode: the internal fix goes last, so that its post_force() sees every other force
-  if (modify->find_fix("SQUEEZE_STABLE") >= 0) modify->delete_fix("SQUEEZE_STABLE");
+  if (modify->find_fix(stable_fix_id()) >= 0) modify->delete_fix(stable_fix_id());
   if (stable) {
     // minimisation: plain forces (compute() adds them; the fix acts in dynamics only)
     if (utils::strmatch(update->integrate_style, "^respa"))
@@ -1017,7 +1095,9 @@ void PairSqueezePowerlaw::init_style()
           "pair_style squeeze/powerlaw: stable yes cannot be combined with run_style {}: the "
           "implicit step needs every force of the step at once; use run_style verlet",
           update->integrate_style);
-    modify->add_fix("SQUEEZE_STABLE all SQUEEZE_STABLE");
+    // one fix per pair-style instance (hybrid/overlay may hold several), told its pair directly
+    modify->add_fix(stable_fix_id() + " all SQUEEZE_STABLE");
+    static_cast<FixSqueezeStable *>(modify->fix[modify->find_fix(stable_fix_id())])->attach(this);
     find_holding_fixes();
     warned_unconverged = 0;
   }
@@ -1040,10 +1120,12 @@ void PairSqueezePowerlaw::init_style()
       if (r) local[t] = MAX(local[t], *r);
     }
   }
-  for (int i = 0; i < atom->nlocal; i++) local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
+  for (int i = 0; i < atom->nlocal; i++)
+    local[atom->type[i]] = MAX(local[atom->type[i]], atom->radius[i]);
   MPI_Allreduce(&local[1], &maxrad[1], nt, MPI_DOUBLE, MPI_MAX, world);
   std::vector<double> local_min(nt + 1, INFINITY);
-  for (int i = 0; i < atom->nlocal; i++) local_min[atom->type[i]] = MIN(local_min[atom->type[i]], atom->radius[i]);
+  for (int i = 0; i < atom->nlocal; i++)
+    local_min[atom->type[i]] = MIN(local_min[atom->type[i]], atom->radius[i]);
   minrad.assign(nt + 1, INFINITY);
   MPI_Allreduce(&local_min[1], &minrad[1], nt, MPI_DOUBLE, MPI_MIN, world);
 
@@ -1057,17 +1139,19 @@ void PairSqueezePowerlaw::init_style()
 void PairSqueezePowerlaw::mix_coefficients(int i, int j)
 {
   if (!setflag[i][i] || !setflag[j][j])
-    error->all(FLERR,
-               "pair_coeff squeeze/powerlaw: no coefficients for type pair {} {}, and none for {} {} "
-               "and {} {} to mix them from",
-               i, j, i, i, j, j);
+    error->all(
+        FLERR,
+        "pair_coeff squeeze/powerlaw: no coefficients for type pair {} {}, and none for {} {} "
+        "and {} {} to mix them from",
+        i, j, i, i, j, j);
   if (K[i][i] != K[j][j] || nflow[i][i] != nflow[j][j] || film_mode[i][i] != film_mode[j][j] ||
       film_value[i][i] != film_value[j][j] || vreg_in[i][i] != vreg_in[j][j])
-    error->all(FLERR,
-               "pair_coeff squeeze/powerlaw: type pair {} {} has no coefficients and types {} and {} have "
-               "different fluids (K {} and {}, n {} and {}, or film or vreg differ), which cannot be "
-               "mixed: give pair_coeff {} {} K n gapcut ...",
-               i, j, i, j, K[i][i], K[j][j], nflow[i][i], nflow[j][j], i, j);
+    error->all(
+        FLERR,
+        "pair_coeff squeeze/powerlaw: type pair {} {} has no coefficients and types {} and {} have "
+        "different fluids (K {} and {}, n {} and {}, or film or vreg differ), which cannot be "
+        "mixed: give pair_coeff {} {} K n gapcut ...",
+        i, j, i, j, K[i][i], K[j][j], nflow[i][i], nflow[j][j], i, j);
   K[i][j] = K[i][i];
   nflow[i][j] = nflow[i][i];
   film_mode[i][j] = film_mode[i][i];
@@ -1091,15 +1175,17 @@ void PairSqueezePowerlaw::warn_if_film_exceeds_spheres(int i, int j)
   if (!(smaller < INFINITY)) return;    // no atoms of these types yet
   const auto mode = static_cast<FilmMode>(film_mode[i][j]);
   if (mode == FilmMode::RADIUS && film_value[i][j] > smaller)
-    error->warning(FLERR,
-                   "pair_coeff squeeze/powerlaw {} {}: film radius {} exceeds the smallest sphere radius "
-                   "{} of these types; the squeeze law assumes the film within the facing caps",
-                   i, j, film_value[i][j], smaller);
+    error->warning(
+        FLERR,
+        "pair_coeff squeeze/powerlaw {} {}: film radius {} exceeds the smallest sphere radius "
+        "{} of these types; the squeeze law assumes the film within the facing caps",
+        i, j, film_value[i][j], smaller);
   else if (mode == FilmMode::RATIO && film_value[i][j] > 1.0)
-    error->warning(FLERR,
-                   "pair_coeff squeeze/powerlaw {} {}: film ratio {} > 1 puts the film radius beyond the "
-                   "effective radius R of the pair, and so beyond the smaller sphere",
-                   i, j, film_value[i][j]);
+    error->warning(
+        FLERR,
+        "pair_coeff squeeze/powerlaw {} {}: film ratio {} > 1 puts the film radius beyond the "
+        "effective radius R of the pair, and so beyond the smaller sphere",
+        i, j, film_value[i][j]);
 }
 
 double PairSqueezePowerlaw::init_one(int i, int j)
@@ -1115,11 +1201,21 @@ double PairSqueezePowerlaw::init_one(int i, int j)
   p.smin = smin_in[i][j] >= 0.0 ? smin_in[i][j] : SMIN_DEFAULT_FRACTION * gapcut[i][j];
   // vreg: as given, or auto (the default for n < 1: see squeeze::pair_force), or 0 (n >= 1)
   p.vreg = vreg_in[i][j] >= 0.0 ? vreg_in[i][j] : 0.0;
-  p.vreg_auto = (vreg_in[i][j] == VREG_AUTO || (vreg_in[i][j] == VREG_DEFAULT && p.n < 1.0)) ? 1 : 0;
+  p.vreg_auto = (vreg_in[i][j] == VREG_AUTO || (vreg_in[i][j] == VREG_DEFAULT && p.n < 1.0)) ? 1
+                                                                                             : 0;
   switch (static_cast<FilmMode>(film_mode[i][j])) {
-    case FilmMode::IMMERSED: p.film_abs = 0.0; p.film_rel = 1.0; break;
-    case FilmMode::RADIUS: p.film_abs = film_value[i][j]; p.film_rel = 0.0; break;
-    case FilmMode::RATIO: p.film_abs = 0.0; p.film_rel = film_value[i][j]; break;
+    case FilmMode::IMMERSED:
+      p.film_abs = 0.0;
+      p.film_rel = 1.0;
+      break;
+    case FilmMode::RADIUS:
+      p.film_abs = film_value[i][j];
+      p.film_rel = 0.0;
+      break;
+    case FilmMode::RATIO:
+      p.film_abs = 0.0;
+      p.film_rel = film_value[i][j];
+      break;
   }
   warn_if_film_exceeds_spheres(i, j);
   p.form = film_form_for(p.n);
@@ -1131,7 +1227,8 @@ double PairSqueezePowerlaw::init_one(int i, int j)
   pow_kind = squeeze::pow_kind_for(p.n);
   for (int a = 1; a <= atom_ntypes; a++)
     for (int b = a; b <= atom_ntypes; b++)
-      if (setflag[a][b] && squeeze::pow_kind_for(nflow[a][b]) != pow_kind) pow_kind = squeeze::PowKind::GENERAL;
+      if (setflag[a][b] && squeeze::pow_kind_for(nflow[a][b]) != pow_kind)
+        pow_kind = squeeze::PowKind::GENERAL;
 
   K[j][i] = K[i][j];
   nflow[j][i] = nflow[i][j];
@@ -1152,8 +1249,8 @@ double PairSqueezePowerlaw::init_one(int i, int j)
    single pair for compute pair/local: F_i = fforce * (x_i - x_j), no energy
 ------------------------------------------------------------------------- */
 
-double PairSqueezePowerlaw::single(int i, int j, int itype, int jtype, double rsq, double /*factor_coul*/,
-                                   double /*factor_lj*/, double &fforce)
+double PairSqueezePowerlaw::single(int i, int j, int itype, int jtype, double rsq,
+                                   double /*factor_coul*/, double /*factor_lj*/, double &fforce)
 {
   fforce = 0.0;
   const squeeze::PairParams &p = params[itype * (atom_ntypes + 1) + jtype];
@@ -1166,11 +1263,21 @@ double PairSqueezePowerlaw::single(int i, int j, int itype, int jtype, double rs
   const double r = std::sqrt(rsq);
   const double stop = squeeze::stop_rate_for(p, mass_of(i), mass_of(j), update->dt);
   switch (kind) {
-    case FormKind::OCTAVE: fforce = squeeze::pair_fpair<FormKind::OCTAVE>(p, r, radi, radj, dvdx, stop); break;
-    case FormKind::A5: fforce = squeeze::pair_fpair<FormKind::A5>(p, r, radi, radj, dvdx, stop); break;
-    case FormKind::A4: fforce = squeeze::pair_fpair<FormKind::A4>(p, r, radi, radj, dvdx, stop); break;
-    case FormKind::B3: fforce = squeeze::pair_fpair<FormKind::B3>(p, r, radi, radj, dvdx, stop); break;
-    case FormKind::EXACT: fforce = squeeze::pair_fpair<FormKind::EXACT>(p, r, radi, radj, dvdx, stop); break;
+    case FormKind::OCTAVE:
+      fforce = squeeze::pair_fpair<FormKind::OCTAVE>(p, r, radi, radj, dvdx, stop);
+      break;
+    case FormKind::A5:
+      fforce = squeeze::pair_fpair<FormKind::A5>(p, r, radi, radj, dvdx, stop);
+      break;
+    case FormKind::A4:
+      fforce = squeeze::pair_fpair<FormKind::A4>(p, r, radi, radj, dvdx, stop);
+      break;
+    case FormKind::B3:
+      fforce = squeeze::pair_fpair<FormKind::B3>(p, r, radi, radj, dvdx, stop);
+      break;
+    case FormKind::EXACT:
+      fforce = squeeze::pair_fpair<FormKind::EXACT>(p, r, radi, radj, dvdx, stop);
+      break;
   }
   return 0.0;
 }
@@ -1246,7 +1353,8 @@ void PairSqueezePowerlaw::write_restart(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (setflag[i][j]) {
-        const double row[6] = {K[i][j], nflow[i][j], gapcut[i][j], smin_in[i][j], vreg_in[i][j], film_value[i][j]};
+        const double row[6] = {K[i][j],       nflow[i][j],   gapcut[i][j],
+                               smin_in[i][j], vreg_in[i][j], film_value[i][j]};
         fwrite(row, sizeof(double), 6, fp);
         fwrite(&film_mode[i][j], sizeof(int), 1, fp);
       }
@@ -1290,9 +1398,14 @@ std::string PairSqueezePowerlaw::pair_coeff_line(int i, int j) const
 {
   std::string line = fmt::format("{:.17g} {:.17g} {:.17g}", K[i][j], nflow[i][j], gapcut[i][j]);
   switch (static_cast<FilmMode>(film_mode[i][j])) {
-    case FilmMode::IMMERSED: break;
-    case FilmMode::RADIUS: line += fmt::format(" film radius {:.17g}", film_value[i][j]); break;
-    case FilmMode::RATIO: line += fmt::format(" film ratio {:.17g}", film_value[i][j]); break;
+    case FilmMode::IMMERSED:
+      break;
+    case FilmMode::RADIUS:
+      line += fmt::format(" film radius {:.17g}", film_value[i][j]);
+      break;
+    case FilmMode::RATIO:
+      line += fmt::format(" film ratio {:.17g}", film_value[i][j]);
+      break;
   }
   if (smin_in[i][j] >= 0.0) line += fmt::format(" smin {:.17g}", smin_in[i][j]);
   if (vreg_in[i][j] >= 0.0) line += fmt::format(" vreg {:.17g}", vreg_in[i][j]);
@@ -1308,7 +1421,8 @@ void PairSqueezePowerlaw::write_data(FILE *fp)
 void PairSqueezePowerlaw::write_data_all(FILE *fp)
 {
   for (int i = 1; i <= atom->ntypes; i++)
-    for (int j = i; j <= atom->ntypes; j++) fmt::print(fp, "{} {} {}\n", i, j, pair_coeff_line(i, j));
+    for (int j = i; j <= atom->ntypes; j++)
+      fmt::print(fp, "{} {} {}\n", i, j, pair_coeff_line(i, j));
 }
 
 double PairSqueezePowerlaw::memory_usage()

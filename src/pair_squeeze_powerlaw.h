@@ -46,7 +46,10 @@ class PairSqueezePowerlaw : public Pair {
   double memory_usage() override;
 
   // read access for tests and the Kokkos style
-  const squeeze::PairParams &pair_params(int i, int j) const { return params[i * (atom_ntypes + 1) + j]; }
+  const squeeze::PairParams &pair_params(int i, int j) const
+  {
+    return params[i * (atom_ntypes + 1) + j];
+  }
   squeeze::FormKind form_kind() const { return kind; }
 
   // vreg as stored per type pair: >= 0 a speed; VREG_AUTO: the linear law below the speed at
@@ -69,7 +72,7 @@ class PairSqueezePowerlaw : public Pair {
   // per type pair, as given by pair_coeff (restart and data files carry these)
   double **K, **nflow, **gapcut, **smin_in, **vreg_in, **film_value;
   int **film_mode;
-  double *maxrad;     // per type: largest radius now or announced by fix pour/deposit
+  double *maxrad;                // per type: largest radius now or announced by fix pour/deposit
   std::vector<double> minrad;    // per type: smallest radius at init (film radius warning)
 
   // per type pair, derived in init_one: what the kernel reads, row-major (ntypes+1)^2
@@ -92,8 +95,8 @@ class PairSqueezePowerlaw : public Pair {
   // of all pairs' dampers (squeeze_implicit.h; fix SQUEEZE_STABLE calls stable_step()); in
   // dynamics compute() then adds no lubrication force, stable_step() adds the implicit ones
   bool stable;
-  double stable_tol;    // relative residual of the solve
-  int stable_iter;    // Newton iterations per solve
+  double stable_tol;            // relative residual of the solve
+  int stable_iter;              // Newton iterations per solve
   bool implicit_now() const;    // stable yes and dynamics (minimisation: plain forces)
   std::vector<double> accel;    // per atom x 4: non-lubrication acceleration, held flag
   std::vector<double> vstar, mdt, usol, fimpl;    // per atom x 3 (mdt: owned)
@@ -127,8 +130,8 @@ class PairSqueezePowerlaw : public Pair {
   // paper forms (A4, A5, B3) outside the file's c range, where f is continued
   // (squeeze::paper_form_continued): pair evaluations counted per run and in all, with the
   // smallest and largest c seen outside; a warning once per run, a summary at the end
-  double outside_run, outside_all;    // counts (global over ranks)
-  double outside_cmin, outside_cmax;  // in all runs; +inf / 0 while none
+  double outside_run, outside_all;      // counts (global over ranks)
+  double outside_cmin, outside_cmax;    // in all runs; +inf / 0 while none
   bool outside_warned;
   bool announce;    // log the coefficient file and n values at the next init
   template <squeeze::FormKind KIND>
@@ -138,6 +141,8 @@ class PairSqueezePowerlaw : public Pair {
 
  public:
   void stable_step(int vflag);
+  // ID of the internal fix of this instance's stable mode
+  std::string stable_fix_id() const { return "SQUEEZE_STABLE_" + std::to_string(instance_me); }
   void comm_array(double *data, int width, bool forward);
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;

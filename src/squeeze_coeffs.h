@@ -47,11 +47,16 @@ struct CoeffFileError : std::runtime_error {
 inline const char *form_name(FormKind kind)
 {
   switch (kind) {
-    case FormKind::A4: return "A4";
-    case FormKind::A5: return "A5";
-    case FormKind::B3: return "B3";
-    case FormKind::OCTAVE: return "OCTAVE";
-    case FormKind::EXACT: break;
+    case FormKind::A4:
+      return "A4";
+    case FormKind::A5:
+      return "A5";
+    case FormKind::B3:
+      return "B3";
+    case FormKind::OCTAVE:
+      return "OCTAVE";
+    case FormKind::EXACT:
+      break;
   }
   return "EXACT";
 }
@@ -63,18 +68,24 @@ inline FormKind parse_form_name(const std::string &name)
   for (auto &ch : up) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   for (FormKind k : {FormKind::A4, FormKind::A5, FormKind::B3, FormKind::OCTAVE, FormKind::EXACT})
     if (up == form_name(k)) return k;
-  throw std::invalid_argument("unknown form '" + name + "', expected one of A4, A5, B3, OCTAVE, exact");
+  throw std::invalid_argument("unknown form '" + name +
+                              "', expected one of A4, A5, B3, OCTAVE, exact");
 }
 
 // number of values one entry of a file holds for the form
 inline int form_row_length(FormKind kind)
 {
   switch (kind) {
-    case FormKind::A4: return 4;
-    case FormKind::A5: return 5;
-    case FormKind::B3: return 3;
-    case FormKind::OCTAVE: return octave::ROW_LENGTH;
-    case FormKind::EXACT: break;
+    case FormKind::A4:
+      return 4;
+    case FormKind::A5:
+      return 5;
+    case FormKind::B3:
+      return 3;
+    case FormKind::OCTAVE:
+      return octave::ROW_LENGTH;
+    case FormKind::EXACT:
+      break;
   }
   return 0;
 }
@@ -139,84 +150,86 @@ inline std::string fit_command_hint(double n, FormKind kind, const std::string &
                   "squeeze-fit add %s --n %.10g (into a copy of the file, if it is not yours)",
                   existing.c_str(), n);
   else
-    std::snprintf(buf, sizeof buf, "squeeze-fit fit --form %s --n %.10g -o FILE", form_name(kind), n);
+    std::snprintf(buf, sizeof buf, "squeeze-fit fit --form %s --n %.10g -o FILE", form_name(kind),
+                  n);
   return buf;
 }
 
 namespace detail {
-// whitespace tokenizer that knows the line of every token, for error messages
-class TokenStream {
- public:
-  TokenStream(std::istream &in, std::string path) : in_(in), path_(std::move(path)) {}
+  // whitespace tokenizer that knows the line of every token, for error messages
+  class TokenStream {
+   public:
+    TokenStream(std::istream &in, std::string path) : in_(in), path_(std::move(path)) {}
 
-  // next token, or false at the end of the file; comment lines before the first token are kept
-  bool next(std::string &token, std::vector<std::string> *header = nullptr)
-  {
-    while (pos_ >= tokens_.size()) {
-      std::string raw;
-      if (!std::getline(in_, raw)) return false;
-      ++line_;
-      const auto hash = raw.find('#');
-      if (hash != std::string::npos) {
-        if (header && !seen_token_) header->push_back(raw.substr(hash + 1));
-        raw.erase(hash);
+    // next token, or false at the end of the file; comment lines before the first token are kept
+    bool next(std::string &token, std::vector<std::string> *header = nullptr)
+    {
+      while (pos_ >= tokens_.size()) {
+        std::string raw;
+        if (!std::getline(in_, raw)) return false;
+        ++line_;
+        const auto hash = raw.find('#');
+        if (hash != std::string::npos) {
+          if (header && !seen_token_) header->push_back(raw.substr(hash + 1));
+          raw.erase(hash);
+        }
+        tokens_.clear();
+        pos_ = 0;
+        std::istringstream words(raw);
+        for (std::string w; words >> w;) tokens_.push_back(w);
       }
-      tokens_.clear();
-      pos_ = 0;
-      std::istringstream words(raw);
-      for (std::string w; words >> w;) tokens_.push_back(w);
+      seen_token_ = true;
+      token = tokens_[pos_++];
+      return true;
     }
-    seen_token_ = true;
-    token = tokens_[pos_++];
-    return true;
-  }
 
-  [[noreturn]] void fail(const std::string &what) const
+    [[noreturn]] void fail(const std::string &what) const
+    {
+      throw CoeffFileError(path_ + ":" + std::to_string(line_) + ": " + what);
+    }
+
+    double number(const std::string &what)
+    {
+      std::string tok;
+      if (!next(tok)) fail("file ends where " + what + " was expected");
+      return to_number(tok, what);
+    }
+
+    double to_number(const std::string &tok, const std::string &what) const
+    {
+      errno = 0;
+      char *end = nullptr;
+      const double x = std::strtod(tok.c_str(), &end);
+      if (end == tok.c_str() || *end != '\0')
+        fail("expected a number for " + what + ", got '" + tok + "'");
+      if (!std::isfinite(x)) fail(what + " must be finite, got '" + tok + "'");
+      return x;
+    }
+
+    void expect(const std::string &keyword)
+    {
+      std::string tok;
+      if (!next(tok)) fail("file ends where '" + keyword + "' was expected");
+      if (tok != keyword) fail("expected '" + keyword + "', got '" + tok + "'");
+    }
+
+    int line() const { return line_; }
+
+   private:
+    std::istream &in_;
+    std::string path_;
+    std::vector<std::string> tokens_;
+    std::size_t pos_ = 0;
+    int line_ = 0;
+    bool seen_token_ = false;
+  };
+
+  inline std::string fmt_n(double n)
   {
-    throw CoeffFileError(path_ + ":" + std::to_string(line_) + ": " + what);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", n);
+    return buf;
   }
-
-  double number(const std::string &what)
-  {
-    std::string tok;
-    if (!next(tok)) fail("file ends where " + what + " was expected");
-    return to_number(tok, what);
-  }
-
-  double to_number(const std::string &tok, const std::string &what) const
-  {
-    errno = 0;
-    char *end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0') fail("expected a number for " + what + ", got '" + tok + "'");
-    if (!std::isfinite(x)) fail(what + " must be finite, got '" + tok + "'");
-    return x;
-  }
-
-  void expect(const std::string &keyword)
-  {
-    std::string tok;
-    if (!next(tok)) fail("file ends where '" + keyword + "' was expected");
-    if (tok != keyword) fail("expected '" + keyword + "', got '" + tok + "'");
-  }
-
-  int line() const { return line_; }
-
- private:
-  std::istream &in_;
-  std::string path_;
-  std::vector<std::string> tokens_;
-  std::size_t pos_ = 0;
-  int line_ = 0;
-  bool seen_token_ = false;
-};
-
-inline std::string fmt_n(double n)
-{
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", n);
-  return buf;
-}
 }    // namespace detail
 
 // Reads a coefficient file. With only_n non-empty, keeps just those n (a scene carries only what
@@ -273,9 +286,10 @@ inline CoeffFile read_coeff_stream(std::istream &in, const std::string &path,
         ts.fail("file is truncated: n = " + detail::fmt_n(e.n) + " expects " + std::to_string(row) +
                 " values, found " + std::to_string(k));
       if (tok == "n")
-        ts.fail("entry n = " + detail::fmt_n(e.n) + " is truncated: expects " + std::to_string(row) +
-                " values, found " + std::to_string(k));
-      e.values[k] = ts.to_number(tok, "value " + std::to_string(k + 1) + " of n = " + detail::fmt_n(e.n));
+        ts.fail("entry n = " + detail::fmt_n(e.n) + " is truncated: expects " +
+                std::to_string(row) + " values, found " + std::to_string(k));
+      e.values[k] =
+          ts.to_number(tok, "value " + std::to_string(k + 1) + " of n = " + detail::fmt_n(e.n));
     }
     file.all_n.push_back(e.n);
     first_line.push_back(e.line);
@@ -291,7 +305,8 @@ inline CoeffFile read_coeff_stream(std::istream &in, const std::string &path,
 inline CoeffFile read_coeff_file(const std::string &path, const std::vector<double> &only_n = {})
 {
   std::ifstream in(path);
-  if (!in) throw CoeffFileError("cannot open coefficient file '" + path + "': " + std::strerror(errno));
+  if (!in)
+    throw CoeffFileError("cannot open coefficient file '" + path + "': " + std::strerror(errno));
   return read_coeff_stream(in, path, only_n);
 }
 
@@ -317,7 +332,8 @@ inline void write_coeff_file(std::ostream &out, const CoeffFile &file)
 inline void write_coeff_file(const std::string &path, const CoeffFile &file)
 {
   std::ofstream out(path);
-  if (!out) throw CoeffFileError("cannot write coefficient file '" + path + "': " + std::strerror(errno));
+  if (!out)
+    throw CoeffFileError("cannot write coefficient file '" + path + "': " + std::strerror(errno));
   write_coeff_file(out, file);
   if (!out) throw CoeffFileError("error while writing coefficient file '" + path + "'");
 }
@@ -345,78 +361,82 @@ struct FilmFormStore {
 };
 
 namespace octave {
-// near-field piece i covers v in [lo, hi): octave i/4, quarter i%4
-inline void near_piece_bounds(int piece, double &lo, double &hi)
-{
-  const double base = std::ldexp(1.0, piece / 4);
-  lo = base * (1.0 + 0.25 * (piece % 4));
-  hi = base * (1.0 + 0.25 * (piece % 4 + 1));
-}
-
-// f at v = 1 + c from the compact representation of a file row
-inline double compact_value(const FilmForm &form, const double *row, double v)
-{
-  if (v < 16.0) {
-    const int octave = static_cast<int>(std::floor(std::log2(v)));
-    const double base = std::ldexp(1.0, octave);
-    int quarter = static_cast<int>((v / base - 1.0) * 4.0);
-    quarter = std::min(3, std::max(0, quarter));
-    const int piece = 4 * octave + quarter;
-    double lo, hi;
-    near_piece_bounds(piece, lo, hi);
-    const double x = (2.0 * v - lo - hi) / (hi - lo);
-    return chebyshev_sum(row + piece * NEAR_COEFFS, NEAR_COEFFS, x);
+  // near-field piece i covers v in [lo, hi): octave i/4, quarter i%4
+  inline void near_piece_bounds(int piece, double &lo, double &hi)
+  {
+    const double base = std::ldexp(1.0, piece / 4);
+    lo = base * (1.0 + 0.25 * (piece % 4));
+    hi = base * (1.0 + 0.25 * (piece % 4 + 1));
   }
-  return octave_far_field(form, v - 1.0);
-}
 
-// Chebyshev interpolation of g on [-1, 1] at m points, coefficients 0..m-1
-template <class G> std::vector<double> chebyshev_coefficients(const G &g, int m)
-{
-  std::vector<double> val(m), coef(m, 0.0);
-  for (int j = 0; j < m; ++j) val[j] = g(std::cos(PI * (j + 0.5) / m));
-  for (int k = 0; k < m; ++k) {
-    double s = 0.0;
-    for (int j = 0; j < m; ++j) s += val[j] * std::cos(PI * k * (j + 0.5) / m);
-    coef[k] = (k == 0 ? 1.0 : 2.0) * s / m;
+  // f at v = 1 + c from the compact representation of a file row
+  inline double compact_value(const FilmForm &form, const double *row, double v)
+  {
+    if (v < 16.0) {
+      const int octave = static_cast<int>(std::floor(std::log2(v)));
+      const double base = std::ldexp(1.0, octave);
+      int quarter = static_cast<int>((v / base - 1.0) * 4.0);
+      quarter = std::min(3, std::max(0, quarter));
+      const int piece = 4 * octave + quarter;
+      double lo, hi;
+      near_piece_bounds(piece, lo, hi);
+      const double x = (2.0 * v - lo - hi) / (hi - lo);
+      return chebyshev_sum(row + piece * NEAR_COEFFS, NEAR_COEFFS, x);
+    }
+    return octave_far_field(form, v - 1.0);
   }
-  return coef;
-}
 
-// sum_k cheb[k] T_k(t) as monomial coefficients in t (degree < 16, well conditioned on [-1, 1]
-// here because the coefficients decay fast)
-inline void chebyshev_to_monomial(const double *cheb, int count, double *mono)
-{
-  std::vector<double> t_prev(count, 0.0), t_cur(count, 0.0), t_next(count, 0.0);
-  for (int k = 0; k < count; ++k) mono[k] = 0.0;
-  t_prev[0] = 1.0;    // T_0
-  mono[0] += cheb[0];
-  if (count == 1) return;
-  t_cur[1] = 1.0;    // T_1
-  mono[1] += cheb[1];
-  for (int k = 2; k < count; ++k) {
-    // T_k = 2 t T_{k-1} - T_{k-2}
-    for (int p = 0; p < count; ++p) t_next[p] = (p > 0 ? 2.0 * t_cur[p - 1] : 0.0) - t_prev[p];
-    for (int p = 0; p < count; ++p) mono[p] += cheb[k] * t_next[p];
-    t_prev.swap(t_cur);
-    t_cur.swap(t_next);
+  // Chebyshev interpolation of g on [-1, 1] at m points, coefficients 0..m-1
+  template <class G> std::vector<double> chebyshev_coefficients(const G &g, int m)
+  {
+    std::vector<double> val(m), coef(m, 0.0);
+    for (int j = 0; j < m; ++j) val[j] = g(std::cos(PI * (j + 0.5) / m));
+    for (int k = 0; k < m; ++k) {
+      double s = 0.0;
+      for (int j = 0; j < m; ++j) s += val[j] * std::cos(PI * k * (j + 0.5) / m);
+      coef[k] = (k == 0 ? 1.0 : 2.0) * s / m;
+    }
+    return coef;
   }
-}
 
-// Builds the run-time table: for each cell, Chebyshev interpolation at 16 points, truncated to
-// degree 7 (near-best), converted to monomials in the cell's local coordinate.
-inline void build_cells(const FilmForm &form, const double *row, std::vector<double> &cells)
-{
-  cells.assign(static_cast<std::size_t>(CELLS) * CELL_STRIDE, 0.0);
-  for (int cell = 0; cell < CELLS; ++cell) {
-    const double base = std::ldexp(1.0, cell / CELLS_PER_OCTAVE);
-    const double lo = base * (1.0 + static_cast<double>(cell % CELLS_PER_OCTAVE) / CELLS_PER_OCTAVE);
-    const double hi = lo + base / CELLS_PER_OCTAVE;
-    auto g = [&](double t) { return compact_value(form, row, 0.5 * (lo + hi) + 0.5 * (hi - lo) * t); };
-    const auto cheb = chebyshev_coefficients(g, 16);
-    chebyshev_to_monomial(cheb.data(), CELL_STRIDE, &cells[static_cast<std::size_t>(cell) * CELL_STRIDE]);
+  // sum_k cheb[k] T_k(t) as monomial coefficients in t (degree < 16, well conditioned on [-1, 1]
+  // here because the coefficients decay fast)
+  inline void chebyshev_to_monomial(const double *cheb, int count, double *mono)
+  {
+    std::vector<double> t_prev(count, 0.0), t_cur(count, 0.0), t_next(count, 0.0);
+    for (int k = 0; k < count; ++k) mono[k] = 0.0;
+    t_prev[0] = 1.0;    // T_0
+    mono[0] += cheb[0];
+    if (count == 1) return;
+    t_cur[1] = 1.0;    // T_1
+    mono[1] += cheb[1];
+    for (int k = 2; k < count; ++k) {
+      // T_k = 2 t T_{k-1} - T_{k-2}
+      for (int p = 0; p < count; ++p) t_next[p] = (p > 0 ? 2.0 * t_cur[p - 1] : 0.0) - t_prev[p];
+      for (int p = 0; p < count; ++p) mono[p] += cheb[k] * t_next[p];
+      t_prev.swap(t_cur);
+      t_cur.swap(t_next);
+    }
   }
-}
+
+  // Builds the run-time table: for each cell, Chebyshev interpolation at 16 points, truncated to
+  // degree 7 (near-best), converted to monomials in the cell's local coordinate.
+  inline void build_cells(const FilmForm &form, const double *row, std::vector<double> &cells)
+  {
+    cells.assign(static_cast<std::size_t>(CELLS) * CELL_STRIDE, 0.0);
+    for (int cell = 0; cell < CELLS; ++cell) {
+      const double base = std::ldexp(1.0, cell / CELLS_PER_OCTAVE);
+      const double lo =
+          base * (1.0 + static_cast<double>(cell % CELLS_PER_OCTAVE) / CELLS_PER_OCTAVE);
+      const double hi = lo + base / CELLS_PER_OCTAVE;
+      auto g = [&](double t) {
+        return compact_value(form, row, 0.5 * (lo + hi) + 0.5 * (hi - lo) * t);
+      };
+      const auto cheb = chebyshev_coefficients(g, 16);
+      chebyshev_to_monomial(cheb.data(), CELL_STRIDE,
+                            &cells[static_cast<std::size_t>(cell) * CELL_STRIDE]);
+    }
+  }
 }    // namespace octave
 
 inline FilmFormStore make_exact_form(double n)
@@ -462,8 +482,9 @@ inline FilmFormStore make_film_form(FormKind kind, const CoeffEntry &entry)
   FilmFormStore store = make_exact_form(entry.n);
   store.form.kind = kind;
   if (static_cast<int>(entry.values.size()) != form_row_length(kind))
-    throw CoeffFileError("entry n = " + detail::fmt_n(entry.n) + " has " + std::to_string(entry.values.size()) +
-                         " values, form " + form_name(kind) + " needs " + std::to_string(form_row_length(kind)));
+    throw CoeffFileError("entry n = " + detail::fmt_n(entry.n) + " has " +
+                         std::to_string(entry.values.size()) + " values, form " + form_name(kind) +
+                         " needs " + std::to_string(form_row_length(kind)));
   if (kind == FormKind::OCTAVE) {
     const double *row = entry.values.data();
     const double *far = row + octave::NEAR_PIECES * octave::NEAR_COEFFS;

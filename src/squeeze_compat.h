@@ -39,7 +39,7 @@
 #include <vector>
 
 #ifndef SQUEEZE_LAMMPS_VERSION
-#error "SQUEEZE_LAMMPS_VERSION (YYYYMMDD of src/version.h) is not defined: build with squeeze-powerlaw's CMake"
+#error "SQUEEZE_LAMMPS_VERSION (YYYYMMDD of src/version.h) is not defined: use our CMake"
 #endif
 
 // the first release with the refactored neighbour requests, comm and modify APIs
@@ -65,7 +65,8 @@ inline void request_half_list(LAMMPS_NS::Pair *pair, LAMMPS_NS::Neighbor *neighb
 }
 
 // All fixes whose style matches the regular expression (LAMMPS's utils::strmatch syntax).
-inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify, const std::string &style)
+inline std::vector<LAMMPS_NS::Fix *> fixes_by_style(LAMMPS_NS::Modify *modify,
+                                                    const std::string &style)
 {
 #if SQUEEZE_LAMMPS_NEW_API
   return modify->get_fix_by_style(style);
@@ -117,7 +118,8 @@ inline bool logical(LAMMPS_NS::LAMMPS *lmp, const std::string &command, const st
   for (auto &ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (lower == "yes" || lower == "on" || lower == "true" || lower == "1") return true;
   if (lower == "no" || lower == "off" || lower == "false" || lower == "0") return false;
-  lmp->error->all(FLERR, "{}: {} {}: expected yes or no (or on/off, true/false, 1/0)", command, keyword, value);
+  lmp->error->all(FLERR, "{}: {} {}: expected yes or no (or on/off, true/false, 1/0)", command,
+                  keyword, value);
   return false;
 }
 
@@ -157,8 +159,8 @@ inline int setforce_components(LAMMPS_NS::Fix *fix)
 
 namespace squeeze_compat {
 
-inline void kokkos_list_request(LAMMPS_NS::Pair *pair, LAMMPS_NS::Neighbor *neighbor, bool host, bool device,
-                                bool full)
+inline void kokkos_list_request(LAMMPS_NS::Pair *pair, LAMMPS_NS::Neighbor *neighbor, bool host,
+                                bool device, bool full)
 {
 #if SQUEEZE_LAMMPS_NEW_API
   auto *request = neighbor->find_request(pair);

@@ -34,11 +34,17 @@
 
 namespace squeeze {
 
-static constexpr double PI = 3.14159265358979323846;    // pi
-static constexpr double TWO_PI = 6.28318530717958647693; // 2 pi
+static constexpr double PI = 3.14159265358979323846;        // pi
+static constexpr double TWO_PI = 6.28318530717958647693;    // 2 pi
 
-SQUEEZE_FUNCTION double exponent_a(double n) { return 0.5 * (n + 3.0); }       // (n+3)/2
-SQUEEZE_FUNCTION double exponent_b(double n) { return 0.5 * (3.0 * n - 1.0); } // (3n-1)/2
+SQUEEZE_FUNCTION double exponent_a(double n)
+{
+  return 0.5 * (n + 3.0);
+}    // (n+3)/2
+SQUEEZE_FUNCTION double exponent_b(double n)
+{
+  return 0.5 * (3.0 * n - 1.0);
+}    // (3n-1)/2
 
 /* ----------------------------------------------------------------------
    Closed forms of f, used as checks
@@ -58,7 +64,10 @@ SQUEEZE_FUNCTION double film_integral_n0(double c)
 }
 
 // f(1, c) = 1 / (4 (1+c)^2)
-SQUEEZE_FUNCTION double film_integral_n1(double c) { return 0.25 / ((1.0 + c) * (1.0 + c)); }
+SQUEEZE_FUNCTION double film_integral_n1(double c)
+{
+  return 0.25 / ((1.0 + c) * (1.0 + c));
+}
 
 /* ----------------------------------------------------------------------
    Reference evaluator: relative accuracy about 1e-14 (measured: <= 9e-15 against a long-double
@@ -73,13 +82,13 @@ SQUEEZE_FUNCTION double film_integral_n1(double c) { return 0.25 / ((1.0 + c) * 
 ------------------------------------------------------------------------- */
 
 namespace detail {
-// 12-point Gauss-Legendre nodes (positive half) and weights on [-1, 1]
-static constexpr double GL12_X[6] = {0.1252334085114689154724414, 0.3678314989981801937526915,
-                                     0.5873179542866174472967024, 0.7699026741943046870368938,
-                                     0.9041172563704748566784659, 0.9815606342467192506905491};
-static constexpr double GL12_W[6] = {0.2491470458134027850005624, 0.2334925365383548087608499,
-                                     0.2031674267230659217490645, 0.1600783285433462263346525,
-                                     0.1069393259953184309602547, 0.0471753363865118271946160};
+  // 12-point Gauss-Legendre nodes (positive half) and weights on [-1, 1]
+  static constexpr double GL12_X[6] = {0.1252334085114689154724414, 0.3678314989981801937526915,
+                                       0.5873179542866174472967024, 0.7699026741943046870368938,
+                                       0.9041172563704748566784659, 0.9815606342467192506905491};
+  static constexpr double GL12_W[6] = {0.2491470458134027850005624, 0.2334925365383548087608499,
+                                       0.2031674267230659217490645, 0.1600783285433462263346525,
+                                       0.1069393259953184309602547, 0.0471753363865118271946160};
 }    // namespace detail
 
 inline double film_integral_reference(double n, double c)
@@ -136,19 +145,19 @@ inline double film_integral_reference(double n, double c)
 enum class FormKind : int { EXACT = 0, A4 = 1, A5 = 2, B3 = 3, OCTAVE = 4 };
 
 namespace octave {
-static constexpr int CELL_BITS = 5;              // top 5 mantissa bits pick the cell
-static constexpr int CELLS_PER_OCTAVE = 1 << CELL_BITS;
-static constexpr int CELL_DEGREE = 7;          // 8 coefficients: one 64-byte line per cell
-static constexpr int CELL_STRIDE = CELL_DEGREE + 1;
-static constexpr int OCTAVES = 40;             // v = 1 + c in [1, 2^40)
-static constexpr int CELLS = OCTAVES * CELLS_PER_OCTAVE;
-static constexpr double C_TABLE_END = 1099511627775.0;    // 2^40 - 1 (1.1e12): table's last c
-static constexpr int NEAR_PIECES = 16;                      // quarter octaves of v in [1, 16)
-static constexpr int NEAR_COEFFS = 16;                      // Chebyshev degree 15 per piece
-static constexpr int FAR_COEFFS = 11;                       // Chebyshev degree 10 in u
-static constexpr double FAR_C_MIN = 15.0;                   // far field for c >= 15 (v >= 16)
-static constexpr double FAR_U_MAX = 1.0 / FAR_C_MIN;
-static constexpr int ROW_LENGTH = NEAR_PIECES * NEAR_COEFFS + 2 * FAR_COEFFS;    // file row
+  static constexpr int CELL_BITS = 5;    // top 5 mantissa bits pick the cell
+  static constexpr int CELLS_PER_OCTAVE = 1 << CELL_BITS;
+  static constexpr int CELL_DEGREE = 7;    // 8 coefficients: one 64-byte line per cell
+  static constexpr int CELL_STRIDE = CELL_DEGREE + 1;
+  static constexpr int OCTAVES = 40;    // v = 1 + c in [1, 2^40)
+  static constexpr int CELLS = OCTAVES * CELLS_PER_OCTAVE;
+  static constexpr double C_TABLE_END = 1099511627775.0;    // 2^40 - 1 (1.1e12): table's last c
+  static constexpr int NEAR_PIECES = 16;                    // quarter octaves of v in [1, 16)
+  static constexpr int NEAR_COEFFS = 16;                    // Chebyshev degree 15 per piece
+  static constexpr int FAR_COEFFS = 11;                     // Chebyshev degree 10 in u
+  static constexpr double FAR_C_MIN = 15.0;                 // far field for c >= 15 (v >= 16)
+  static constexpr double FAR_U_MAX = 1.0 / FAR_C_MIN;
+  static constexpr int ROW_LENGTH = NEAR_PIECES * NEAR_COEFFS + 2 * FAR_COEFFS;    // file row
 }    // namespace octave
 
 // Everything a kernel needs to evaluate f for one n; plain data, filled once at set-up.
@@ -206,12 +215,14 @@ SQUEEZE_FUNCTION double octave_table(const FilmForm &form, double c)
   const std::uint64_t cell = (bits >> shift) - (std::uint64_t(1023) << octave::CELL_BITS);
   if (cell >= static_cast<std::uint64_t>(octave::CELLS)) return octave_far_field(form, c);
   // local coordinate in [-1, 1) from the remaining mantissa bits, exactly
-  const std::uint64_t frac_bits = (bits & ((std::uint64_t(1) << shift) - 1)) | 0x3FF0000000000000ull;
+  const std::uint64_t frac_bits =
+      (bits & ((std::uint64_t(1) << shift) - 1)) | 0x3FF0000000000000ull;
   double frac;
   std::memcpy(&frac, &frac_bits, sizeof frac);    // in [1, 1 + 1/CELLS_PER_OCTAVE)
   const double t = (2.0 * octave::CELLS_PER_OCTAVE) * (frac - 1.0) - 1.0;
   const double *k = form.cells + cell * octave::CELL_STRIDE;
-  return k[0] + t * (k[1] + t * (k[2] + t * (k[3] + t * (k[4] + t * (k[5] + t * (k[6] + t * k[7]))))));
+  return k[0] +
+      t * (k[1] + t * (k[2] + t * (k[3] + t * (k[4] + t * (k[5] + t * (k[6] + t * k[7]))))));
 }
 
 SQUEEZE_FUNCTION double paper_a5(const double *A, double c)
@@ -273,11 +284,16 @@ template <FormKind KIND> SQUEEZE_FUNCTION double film_integral(const FilmForm &f
 inline double film_integral(const FilmForm &form, double c)
 {
   switch (form.kind) {
-    case FormKind::OCTAVE: return film_integral<FormKind::OCTAVE>(form, c);
-    case FormKind::A5: return film_integral<FormKind::A5>(form, c);
-    case FormKind::A4: return film_integral<FormKind::A4>(form, c);
-    case FormKind::B3: return film_integral<FormKind::B3>(form, c);
-    case FormKind::EXACT: break;
+    case FormKind::OCTAVE:
+      return film_integral<FormKind::OCTAVE>(form, c);
+    case FormKind::A5:
+      return film_integral<FormKind::A5>(form, c);
+    case FormKind::A4:
+      return film_integral<FormKind::A4>(form, c);
+    case FormKind::B3:
+      return film_integral<FormKind::B3>(form, c);
+    case FormKind::EXACT:
+      break;
   }
   return film_integral_reference(form.n, c);
 }
@@ -294,7 +310,10 @@ SQUEEZE_FUNCTION double force_prefactor(double K, double n)
 }
 
 // c = B^2 / (R s0)
-SQUEEZE_FUNCTION double film_parameter(double B, double R, double s0) { return (B / R) * (B / s0); }
+SQUEEZE_FUNCTION double film_parameter(double B, double R, double s0)
+{
+  return (B / R) * (B / s0);
+}
 
 // x^n for the flow indices a scene is likely to use, chosen once per compute(): std::pow costs
 // more than the rest of a pair's force together; sqrt and products do not.
@@ -331,7 +350,8 @@ SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, do
   double g = power_n<P>(v_law * w * inv_s0, n) * w * (B * B);
   if (!(g < INFINITY) || (g == 0.0 && speed > 0.0)) {
     // over- or underflow of an intermediate: the same product in logarithms
-    g = std::exp(n * (std::log(v_law) + std::log(w) - std::log(s0)) + std::log(w) + 2.0 * std::log(B));
+    g = std::exp(n * (std::log(v_law) + std::log(w) - std::log(s0)) + std::log(w) +
+                 2.0 * std::log(B));
   }
   return linear ? g * (speed / vreg) : g;
 }
@@ -339,8 +359,8 @@ SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, do
 // Magnitude of the squeeze force (1) for approach speed `speed` >= 0:
 // prefactor = force_prefactor(K, n), f = f(n, c) with c = film_parameter(B, R, s0)
 template <PowKind P = PowKind::GENERAL>
-SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, double vreg, double n,
-                                      double B, double s0)
+SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, double vreg,
+                                      double n, double B, double s0)
 {
   return prefactor * f * geometric_factor<P>(speed, vreg, n, B, s0);
 }
@@ -367,7 +387,10 @@ SQUEEZE_FUNCTION double damping_coefficient(double F, double speed, double n, do
 }
 
 // Relaxation time of the pair's relative normal motion, tau = m_eff / (dF/dV)
-SQUEEZE_FUNCTION double relaxation_time(double m_eff, double damping) { return m_eff / damping; }
+SQUEEZE_FUNCTION double relaxation_time(double m_eff, double damping)
+{
+  return m_eff / damping;
+}
 
 // The stable mode (pair_style ... stable yes) takes all pairs' dampers implicitly in one coupled
 // step: squeeze_implicit.h.

@@ -49,10 +49,10 @@ namespace squeeze {
 ------------------------------------------------------------------------- */
 
 struct DamperLaw {
-  double A = 0.0;    // force per unit speed^n (prefactor f(n, c) B^(n+3) / s0^(2n+1))
-  double n = 1.0;    // flow index
-  double vreg = 0.0;    // linear law below this speed
-  double lin = 0.0;    // A vreg^(n-1): slope of the linear law
+  double A = 0.0;        // force per unit speed^n (prefactor f(n, c) B^(n+3) / s0^(2n+1))
+  double n = 1.0;        // flow index
+  double vreg = 0.0;     // linear law below this speed
+  double lin = 0.0;      // A vreg^(n-1): slope of the linear law
   double d_off = 0.0;    // A vreg^(n+1) (1/2 - 1/(n+1)): makes D continuous at vreg
 };
 
@@ -116,29 +116,29 @@ SQUEEZE_FUNCTION double damper_potential_from_force(const DamperLaw &L, double V
 ------------------------------------------------------------------------- */
 
 struct ImplicitPair {
-  int i = 0, j = 0;    // local atom indices; j may be a ghost
-  int to_j = 1;    // 1: this rank adds the pair's terms to j (j owned, or newton on)
-  double weight = 1.0;    // the pair's share in global sums: 1/2 where two ranks hold it
+  int i = 0, j = 0;           // local atom indices; j may be a ghost
+  int to_j = 1;               // 1: this rank adds the pair's terms to j (j owned, or newton on)
+  double weight = 1.0;        // the pair's share in global sums: 1/2 where two ranks hold it
   double e[3] = {0, 0, 0};    // unit normal (x_i - x_j) / r
   DamperLaw law;
-  double vstar = 0.0;    // approach speed that the other forces alone give
-  double v_max = INFINITY;    // gap guard: target bound on V (INFINITY: no guard)
+  double vstar = 0.0;            // approach speed that the other forces alone give
+  double v_max = INFINITY;       // gap guard: target bound on V (INFINITY: no guard)
   double v_accept = INFINITY;    // gap guard: accepted bound on V
-  double rho = 0.0;    // gap guard: penalty
-  double lambda = 0.0;    // gap guard: multiplier
-  double k_cap = INFINITY;    // largest slope used in the Newton matrix
+  double rho = 0.0;              // gap guard: penalty
+  double lambda = 0.0;           // gap guard: multiplier
+  double k_cap = INFINITY;       // largest slope used in the Newton matrix
   // per iterate
-  double speed = 0.0;    // V at the current iterate
+  double speed = 0.0;         // V at the current iterate
   double last_speed = 0.0;    // V at the iterate before (n < 1: sign changes)
-  double slope = 0.0;    // Newton matrix entry of the pair: capped dF/dV + guard
-  double force = 0.0;    // F(V) + guard force: > 0 repulsive; the result
+  double slope = 0.0;         // Newton matrix entry of the pair: capped dF/dV + guard
+  double force = 0.0;         // F(V) + guard force: > 0 repulsive; the result
 };
 
 struct ImplicitSettings {
-  double tol = 1e-10;    // relative residual |grad Phi| / (|m u / dt| + |sum of pair forces|)
+  double tol = 1e-10;     // relative residual |grad Phi| / (|m u / dt| + |sum of pair forces|)
   int max_newton = 50;    // Newton iterations per guard round
-  int max_cg = 2000;    // CG iterations per Newton system
-  int max_guard = 30;    // guard rounds (multiplier updates)
+  int max_cg = 2000;      // CG iterations per Newton system
+  int max_guard = 30;     // guard rounds (multiplier updates)
 };
 
 struct ImplicitStats {
@@ -186,7 +186,7 @@ SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, 
    mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one. u[3 nall]: on entry the initial
    guess (held entries 0; ghosts are filled here), on return the solution. */
 template <class Comm> class ImplicitSolver {
-public:
+ public:
   ImplicitSolver(std::vector<ImplicitPair> &pairs_, int nlocal_, int nall_, const double *mdt_,
                  Comm &comm_) :
       pairs(pairs_),
@@ -259,13 +259,13 @@ public:
     return st;
   }
 
-private:
+ private:
   std::vector<ImplicitPair> &pairs;
   const int nlocal, nall;
   const double *mdt;
   Comm &comm;
   std::vector<double> g, p, r, z, d, q, x, block;
-  double speed_floor = 0.0;    // n < 1: the Newton matrix takes dF/dV at no lower speed (times
+  double speed_floor = 0.0;      // n < 1: the Newton matrix takes dF/dV at no lower speed (times
   double last_residual = 1.0;    // the relative residual of the last iterate)
 
   static double approach(const ImplicitPair &q, const double *w)
@@ -378,8 +378,8 @@ private:
       B[0] = c00 * inv;
       B[1] = (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * inv;
       B[2] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * inv;
-      B[3] = c01 * inv;    // (1,0) = (0,1)
-      B[4] = c02 * inv;    // (2,0)
+      B[3] = c01 * inv;                                        // (1,0) = (0,1)
+      B[4] = c02 * inv;                                        // (2,0)
       B[5] = (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * inv;    // (2,1)
       if (!(det > 0.0) || !std::isfinite(inv)) {
         // degenerate (should not happen: the mass term is positive): plain Jacobi

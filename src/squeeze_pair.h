@@ -40,19 +40,22 @@ struct PairParams {
   double prefactor = 0.0;    // 2 pi K ((2n+1)/n)^n
   double n = 0.0;            // flow index
   double gapcut = 0.0;       // no force for surface gaps above this
-  double smin = 0.0;         // gaps below are evaluated at smin (the SMIN_FLOOR R floor applies too)
-  double vreg = 0.0;         // approach speeds below follow the linear law matched at vreg
-  int vreg_auto = 0;         // 1: linear law below the speed at which the pair would stop within
-                             // one step (the n < 1 default; see pair_force)
-  double film_abs = 0.0;     // film radius B = film_abs + film_rel * R
+  double smin = 0.0;        // gaps below are evaluated at smin (the SMIN_FLOOR R floor applies too)
+  double vreg = 0.0;        // approach speeds below follow the linear law matched at vreg
+  int vreg_auto = 0;        // 1: linear law below the speed at which the pair would stop within
+                            // one step (the n < 1 default; see pair_force)
+  double film_abs = 0.0;    // film radius B = film_abs + film_rel * R
   double film_rel = 1.0;
-  FilmForm form;             // f(n, c) evaluator for this n
+  FilmForm form;    // f(n, c) evaluator for this n
 };
 
 // f(n, c) for the form chosen at compile time. EXACT, the host-only reference evaluator, is a
 // specialisation of its own, so that a device build never sees a call to host code.
 template <FormKind KIND> struct PairFilmIntegral {
-  SQUEEZE_FUNCTION static double eval(const FilmForm &form, double c) { return film_integral<KIND>(form, c); }
+  SQUEEZE_FUNCTION static double eval(const FilmForm &form, double c)
+  {
+    return film_integral<KIND>(form, c);
+  }
 };
 template <> struct PairFilmIntegral<FormKind::EXACT> {
   static double eval(const FilmForm &form, double c) { return film_integral_reference(form.n, c); }
@@ -63,7 +66,10 @@ template <FormKind KIND> SQUEEZE_FUNCTION double pair_film_integral(const FilmFo
 }
 
 // Effective radius R = 2 R1 R2 / (R1 + R2)
-SQUEEZE_FUNCTION double effective_radius(double radi, double radj) { return 2.0 * radi * radj / (radi + radj); }
+SQUEEZE_FUNCTION double effective_radius(double radi, double radj)
+{
+  return 2.0 * radi * radj / (radi + radj);
+}
 
 // What a pair's force depends on besides the parameters; filled by pair_force().
 struct PairGeometry {
@@ -83,8 +89,8 @@ struct PairGeometry {
 // force per unit V^n at this gap), found without a power: for n < 1, dF/dV = n F / V would
 // otherwise grow without bound as V -> 0 and the plain mode would chatter. V* -> 0 as dt -> 0.
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
-SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, double radj, double dvdx,
-                                   PairGeometry &geo, double stop_rate = 0.0)
+SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, double radj,
+                                   double dvdx, PairGeometry &geo, double stop_rate = 0.0)
 {
   geo.rinv = 1.0 / r;
   geo.vn = -dvdx * geo.rinv;
@@ -113,8 +119,8 @@ SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, d
 
 // fpair such that the force on i is fpair * (x_i - x_j): the plain force
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
-SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, double radj, double dvdx,
-                                   double stop_rate = 0.0)
+SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, double radj,
+                                   double dvdx, double stop_rate = 0.0)
 {
   PairGeometry geo;
   return pair_force<KIND, P>(p, r, radi, radj, dvdx, geo, stop_rate) * geo.rinv;

@@ -41,7 +41,8 @@ PairSqueezePowerlawKokkos<DeviceType>::PairSqueezePowerlawKokkos(LAMMPS *lmp) :
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
   execution_space = ExecutionSpaceFromDevice<DeviceType>::space;
-  datamask_read = X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | RMASS_MASK | ENERGY_MASK | VIRIAL_MASK;
+  datamask_read =
+      X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | RMASS_MASK | ENERGY_MASK | VIRIAL_MASK;
   datamask_modify = F_MASK | ENERGY_MASK | VIRIAL_MASK;
 }
 
@@ -56,7 +57,8 @@ template <class DeviceType> PairSqueezePowerlawKokkos<DeviceType>::~PairSqueezeP
 
 // pair_style squeeze/powerlaw/kk takes the CPU style's keywords; a new pair_style command
 // (new coefficient file) invalidates the device tables
-template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::settings(int narg, char **arg)
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::settings(int narg, char **arg)
 {
   d_cells.clear();
   PairSqueezePowerlaw::settings(narg, arg);
@@ -67,15 +69,17 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::settings
 template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_style()
 {
   if (form_kind() == FormKind::EXACT)
-    error->all(FLERR,
-               "pair_style squeeze/powerlaw/kk: form exact (the host-only reference evaluator) is not "
-               "available with Kokkos; use the CPU style (no -sf kk, or pair_style squeeze/powerlaw) "
-               "for form exact, or a coefficient-file form (default: OCTAVE, relative error < 1e-12)");
+    error->all(
+        FLERR,
+        "pair_style squeeze/powerlaw/kk: form exact (the host-only reference evaluator) is not "
+        "available with Kokkos; use the CPU style (no -sf kk, or pair_style squeeze/powerlaw) "
+        "for form exact, or a coefficient-file form (default: OCTAVE, relative error < 1e-12)");
 
   if (stable)
-    error->all(FLERR,
-               "pair_style squeeze/powerlaw/kk: stable yes is not available with Kokkos yet; use the CPU "
-               "style (pair_style squeeze/powerlaw, no -sf kk) for the stable mode");
+    error->all(
+        FLERR,
+        "pair_style squeeze/powerlaw/kk: stable yes is not available with Kokkos yet; use the CPU "
+        "style (pair_style squeeze/powerlaw, no -sf kk) for the stable mode");
 
   if (!atom->rmass_flag)
     error->all(FLERR, "pair_style squeeze/powerlaw/kk needs per-atom masses (atom_style sphere)");
@@ -86,7 +90,8 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
   neighflag = lmp->kokkos->neighflag;
   if (neighflag != FULL && neighflag != HALF && neighflag != HALFTHREAD)
     error->all(FLERR, "pair_style squeeze/powerlaw/kk: package kokkos neigh must be half or full");
-  const bool host = std::is_same<DeviceType, LMPHostType>::value && !std::is_same<DeviceType, LMPDeviceType>::value;
+  const bool host = std::is_same<DeviceType, LMPHostType>::value &&
+      !std::is_same<DeviceType, LMPDeviceType>::value;
   const bool device = std::is_same<DeviceType, LMPDeviceType>::value;
   squeeze_compat::kokkos_list_request(this, neighbor, host, device, neighflag == FULL);
 
@@ -95,7 +100,8 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
   k_params = SqueezeParamsDual<DeviceType>("pair:squeeze:params", nt + 1, nt + 1);
   d_cells.clear();
   d_maxrad = Kokkos::View<double *, DeviceType>("pair:squeeze:maxrad", nt + 1);
-  Kokkos::View<const double *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> h_maxrad(maxrad, nt + 1);
+  Kokkos::View<const double *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> h_maxrad(
+      maxrad, nt + 1);
   auto m_maxrad = Kokkos::create_mirror_view(d_maxrad);
   Kokkos::deep_copy(m_maxrad, h_maxrad);
   Kokkos::deep_copy(d_maxrad, m_maxrad);
@@ -108,9 +114,11 @@ const double *PairSqueezePowerlawKokkos<DeviceType>::device_table(const double *
   if (!host_cells) return nullptr;    // A4, A5, B3: coefficients only
   for (const auto &entry : d_cells)
     if (entry.first == host_cells) return entry.second.data();
-  const std::size_t size = static_cast<std::size_t>(squeeze::octave::CELLS) * squeeze::octave::CELL_STRIDE;
+  const std::size_t size =
+      static_cast<std::size_t>(squeeze::octave::CELLS) * squeeze::octave::CELL_STRIDE;
   Kokkos::View<double *, DeviceType> table("pair:squeeze:cells", size);
-  Kokkos::View<const double *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> host(host_cells, size);
+  Kokkos::View<const double *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> host(
+      host_cells, size);
   auto mirror = Kokkos::create_mirror_view(table);
   Kokkos::deep_copy(mirror, host);
   Kokkos::deep_copy(table, mirror);
@@ -161,7 +169,8 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::check_ra
 
 /* ---------------------------------------------------------------------- */
 
-template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
 {
   if (neighflag == FULL) no_virial_fdotr_compute = 1;
   ev_init(eflag_in, vflag_in, 0);
@@ -178,8 +187,10 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(
   }
 
   atomKK->sync(execution_space, datamask_read);
-  if (eflag_either || vflag_either) atomKK->modified(execution_space, datamask_modify);
-  else atomKK->modified(execution_space, F_MASK);
+  if (eflag_either || vflag_either)
+    atomKK->modified(execution_space, datamask_modify);
+  else
+    atomKK->modified(execution_space, F_MASK);
   k_params.template sync<DeviceType>();
 
   x = atomKK->k_x.view<DeviceType>();
@@ -199,16 +210,32 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(
   switch (form_kind()) {
     case FormKind::OCTAVE:
       switch (pow_kind) {
-        case PowKind::HALF: dispatch<FormKind::OCTAVE, PowKind::HALF>(ev); break;
-        case PowKind::ONE: dispatch<FormKind::OCTAVE, PowKind::ONE>(ev); break;
-        case PowKind::THREE_HALVES: dispatch<FormKind::OCTAVE, PowKind::THREE_HALVES>(ev); break;
-        case PowKind::GENERAL: dispatch<FormKind::OCTAVE, PowKind::GENERAL>(ev); break;
+        case PowKind::HALF:
+          dispatch<FormKind::OCTAVE, PowKind::HALF>(ev);
+          break;
+        case PowKind::ONE:
+          dispatch<FormKind::OCTAVE, PowKind::ONE>(ev);
+          break;
+        case PowKind::THREE_HALVES:
+          dispatch<FormKind::OCTAVE, PowKind::THREE_HALVES>(ev);
+          break;
+        case PowKind::GENERAL:
+          dispatch<FormKind::OCTAVE, PowKind::GENERAL>(ev);
+          break;
       }
       break;
-    case FormKind::A5: dispatch<FormKind::A5, PowKind::GENERAL>(ev); break;
-    case FormKind::A4: dispatch<FormKind::A4, PowKind::GENERAL>(ev); break;
-    case FormKind::B3: dispatch<FormKind::B3, PowKind::GENERAL>(ev); break;
-    case FormKind::EXACT: error->all(FLERR, "pair_style squeeze/powerlaw/kk: form exact is host-only"); break;
+    case FormKind::A5:
+      dispatch<FormKind::A5, PowKind::GENERAL>(ev);
+      break;
+    case FormKind::A4:
+      dispatch<FormKind::A4, PowKind::GENERAL>(ev);
+      break;
+    case FormKind::B3:
+      dispatch<FormKind::B3, PowKind::GENERAL>(ev);
+      break;
+    case FormKind::EXACT:
+      error->all(FLERR, "pair_style squeeze/powerlaw/kk: form exact is host-only");
+      break;
   }
 
   if (form_kind() == FormKind::A5 || form_kind() == FormKind::A4 || form_kind() == FormKind::B3) {
@@ -229,11 +256,20 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::compute(
 
   if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) {
     switch (form_kind()) {
-      case FormKind::OCTAVE: tau_min = smallest_relaxation_time_kk<FormKind::OCTAVE>(); break;
-      case FormKind::A5: tau_min = smallest_relaxation_time_kk<FormKind::A5>(); break;
-      case FormKind::A4: tau_min = smallest_relaxation_time_kk<FormKind::A4>(); break;
-      case FormKind::B3: tau_min = smallest_relaxation_time_kk<FormKind::B3>(); break;
-      case FormKind::EXACT: break;
+      case FormKind::OCTAVE:
+        tau_min = smallest_relaxation_time_kk<FormKind::OCTAVE>();
+        break;
+      case FormKind::A5:
+        tau_min = smallest_relaxation_time_kk<FormKind::A5>();
+        break;
+      case FormKind::A4:
+        tau_min = smallest_relaxation_time_kk<FormKind::A4>();
+        break;
+      case FormKind::B3:
+        tau_min = smallest_relaxation_time_kk<FormKind::B3>();
+        break;
+      case FormKind::EXACT:
+        break;
     }
     report_stiffness();
     diagnose_next = false;
@@ -291,8 +327,8 @@ template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
       if (speed == 0.0) continue;
       if (F < 0.0) F = -F;
       // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-      const double damping =
-          geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      const double damping = geo.capped ? stop
+                                        : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
       const double t =
           squeeze::relaxation_time(rmass[i] * rmass[j] / (rmass[i] + rmass[j]), damping);
       if (t < tau) tau = t;
@@ -411,11 +447,15 @@ void PairSqueezePowerlawKokkos<DeviceType>::dispatch(EV_FLOAT &ev)
   if (neighflag == FULL) {
     launch<KIND, POW, FULL, 0>(ev);    // no writes to j: newton unused
   } else if (neighflag == HALF) {
-    if (newton) launch<KIND, POW, HALF, 1>(ev);
-    else launch<KIND, POW, HALF, 0>(ev);
+    if (newton)
+      launch<KIND, POW, HALF, 1>(ev);
+    else
+      launch<KIND, POW, HALF, 0>(ev);
   } else {
-    if (newton) launch<KIND, POW, HALFTHREAD, 1>(ev);
-    else launch<KIND, POW, HALFTHREAD, 0>(ev);
+    if (newton)
+      launch<KIND, POW, HALFTHREAD, 1>(ev);
+    else
+      launch<KIND, POW, HALFTHREAD, 0>(ev);
   }
 }
 
@@ -426,17 +466,19 @@ void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
   using Plain = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 0>;
   using Tally = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 1>;
   const int inum = list->inum;
-  // per-thread copies exactly when LAMMPS's NeedDup asks for them (half/thread lists on CPU threads)
+  // per-thread copies exactly when LAMMPS's NeedDup asks for them (half/thread lists, CPU threads)
   const bool need_dup = std::is_same<typename NeedDup<NEIGHFLAG, DeviceType>::value,
                                      Kokkos::Experimental::ScatterDuplicated>::value;
   auto scatter_into = [&](auto &kernel) {
     using namespace Kokkos::Experimental;
     if (need_dup) {
       kernel.dup_f = create_scatter_view<ScatterSum, ScatterDuplicated>(f);
-      if (vflag_atom) kernel.dup_vatom = create_scatter_view<ScatterSum, ScatterDuplicated>(d_vatom);
+      if (vflag_atom)
+        kernel.dup_vatom = create_scatter_view<ScatterSum, ScatterDuplicated>(d_vatom);
     } else {
       kernel.ndup_f = create_scatter_view<ScatterSum, ScatterNonDuplicated>(f);
-      if (vflag_atom) kernel.ndup_vatom = create_scatter_view<ScatterSum, ScatterNonDuplicated>(d_vatom);
+      if (vflag_atom)
+        kernel.ndup_vatom = create_scatter_view<ScatterSum, ScatterNonDuplicated>(d_vatom);
     }
   };
   auto contribute = [&](auto &kernel) {
@@ -482,8 +524,10 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
 template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::memory_usage()
 {
   double bytes = PairSqueezePowerlaw::memory_usage();
-  bytes += static_cast<double>(k_params.extent(0) * k_params.extent(1)) * sizeof(squeeze::PairParams);
-  for (const auto &entry : d_cells) bytes += static_cast<double>(entry.second.extent(0)) * sizeof(double);
+  bytes +=
+      static_cast<double>(k_params.extent(0) * k_params.extent(1)) * sizeof(squeeze::PairParams);
+  for (const auto &entry : d_cells)
+    bytes += static_cast<double>(entry.second.extent(0)) * sizeof(double);
   return bytes;
 }
 

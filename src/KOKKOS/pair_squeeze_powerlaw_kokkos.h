@@ -43,13 +43,13 @@ namespace LAMMPS_NS {
 template <class DeviceType, class Duplication>
 using SqueezeForceScatter =
     Kokkos::Experimental::ScatterView<F_FLOAT *[3], typename DAT::t_f_array::array_layout,
-                                      typename KKDevice<DeviceType>::value, Kokkos::Experimental::ScatterSum,
-                                      Duplication>;
+                                      typename KKDevice<DeviceType>::value,
+                                      Kokkos::Experimental::ScatterSum, Duplication>;
 template <class DeviceType, class Duplication>
 using SqueezeVirialScatter =
     Kokkos::Experimental::ScatterView<F_FLOAT *[6], typename DAT::t_virial_array::array_layout,
-                                      typename KKDevice<DeviceType>::value, Kokkos::Experimental::ScatterSum,
-                                      Duplication>;
+                                      typename KKDevice<DeviceType>::value,
+                                      Kokkos::Experimental::ScatterSum, Duplication>;
 
 template <class DeviceType>
 using SqueezeParamsDual = Kokkos::DualView<squeeze::PairParams **, Kokkos::LayoutRight, DeviceType>;
@@ -61,7 +61,8 @@ using SqueezeParamsDual = Kokkos::DualView<squeeze::PairParams **, Kokkos::Layou
    x^n is evaluated (squeeze_pair.h), as the CPU style chose it for the n values in use.
 ------------------------------------------------------------------------- */
 
-template <class DeviceType, squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR, int EVFLAG>
+template <class DeviceType, squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG,
+          int NEWTON_PAIR, int EVFLAG>
 struct PairSqueezePowerlawKernel {
   typedef DeviceType device_type;
   typedef ArrayTypes<DeviceType> AT;
@@ -123,7 +124,8 @@ struct PairSqueezePowerlawKernel {
       const double reach = radi + radj + p.gapcut;
       if (rsq > reach * reach) continue;
 
-      const double dvdx = (vxtmp - v(j, 0)) * delx + (vytmp - v(j, 1)) * dely + (vztmp - v(j, 2)) * delz;
+      const double dvdx =
+          (vxtmp - v(j, 0)) * delx + (vytmp - v(j, 1)) * dely + (vztmp - v(j, 2)) * delz;
       const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, rmass[i], rmass[j], dt) : 0.0;
       const double fpair = squeeze::pair_fpair<KIND, POW>(p, sqrt(rsq), radi, radj, dvdx, stop);
       const F_FLOAT fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
@@ -145,8 +147,8 @@ struct PairSqueezePowerlawKernel {
   // Virial of one pair, as Pair::ev_tally_xyz of the CPU style: full lists see each pair twice
   // and take half each time.
   KOKKOS_INLINE_FUNCTION
-  void tally(EV_FLOAT &ev, const int i, const int j, const F_FLOAT fx, const F_FLOAT fy, const F_FLOAT fz,
-             const X_FLOAT delx, const X_FLOAT dely, const X_FLOAT delz) const
+  void tally(EV_FLOAT &ev, const int i, const int j, const F_FLOAT fx, const F_FLOAT fy,
+             const F_FLOAT fz, const X_FLOAT delx, const X_FLOAT dely, const X_FLOAT delz) const
   {
     const F_FLOAT vir[6] = {delx * fx, dely * fy, delz * fz, delx * fy, delx * fz, dely * fz};
     if (vflag_global) {
@@ -162,7 +164,8 @@ struct PairSqueezePowerlawKernel {
       }
     }
     if (vflag_atom) {
-      auto v_vatom = ScatterViewHelper<NeedDup_t, decltype(dup_vatom), decltype(ndup_vatom)>::get(dup_vatom, ndup_vatom);
+      auto v_vatom = ScatterViewHelper<NeedDup_t, decltype(dup_vatom), decltype(ndup_vatom)>::get(
+          dup_vatom, ndup_vatom);
       auto a_vatom = v_vatom.template access<Atomic_t>();
       if (NEIGHFLAG == FULL || NEWTON_PAIR || i < nlocal)
         for (int k = 0; k < 6; k++) a_vatom(i, k) += 0.5 * vir[k];
@@ -216,7 +219,8 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   template <squeeze::FormKind KIND>
   void count_outside_range_kk(double &count, double &cmin, double &cmax);
   template <squeeze::FormKind KIND, squeeze::PowKind POW> void dispatch(EV_FLOAT &ev);
-  template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR> void launch(EV_FLOAT &ev);
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR>
+  void launch(EV_FLOAT &ev);
   template <class Kernel> void fill_kernel(Kernel &kernel);
 
   friend void pair_virial_fdotr_compute<PairSqueezePowerlawKokkos>(PairSqueezePowerlawKokkos *);
