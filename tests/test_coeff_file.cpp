@@ -160,7 +160,9 @@ TEST(CoeffFile, ShippedFilesReadAndHoldWhatTheirHeadersSay)
   EXPECT_NE(def.find(3.0), nullptr);
   for (const auto &e : def.entries) EXPECT_LE(e.max_rel_error, 1e-12) << "n=" << e.n;
   EXPECT_NE(def.header.at(0).find("DATE:"), std::string::npos);
-  EXPECT_NE(def.header.at(0).find("UNITS:"), std::string::npos);
+  // no UNITS tag: f is dimensionless, and LAMMPS's potential reader would check one against
+  // the deck's unit style
+  EXPECT_EQ(def.header.at(0).find("UNITS:"), std::string::npos);
   EXPECT_NE(def.header.at(0).find("CONTRIBUTOR:"), std::string::npos);
   const auto a5 = read_coeff_file(std::string(SQUEEZE_POTENTIALS_DIR) + "/squeeze-paper-A5.sqz");
   EXPECT_EQ(a5.form, FormKind::A5);
