@@ -48,10 +48,15 @@ SRC
   ccbin=${ccbin:-/usr/bin/g++-11}
 fi
 echo "check-cuda: $("$nvcc" --version | tail -n 1), host compiler ${ccbin:-default}, Kokkos arch $arch"
+# that nvcc's own ptxas and tools first (another CUDA in PATH may not know the same GPU archs)
+export PATH=$(dirname "$(readlink -f "$nvcc")"):$(dirname "$nvcc"):$PATH
+case "$arch" in
+  HOPPER90) sm=90 ;; AMPERE80) sm=80 ;; AMPERE86) sm=86 ;; VOLTA70) sm=70 ;; *) sm=${CUDA_SM:?set CUDA_SM for $arch} ;;
+esac
 
 # 3. the core as CUDA device code
-"$nvcc" ${ccbin:+-ccbin "$ccbin"} -std=c++17 -Werror all-warnings -I"$top/src" -c tests/cuda_compile_check.cu \
-  -o "$out/cuda_compile_check.o"
+"$nvcc" ${ccbin:+-ccbin "$ccbin"} -std=c++17 -arch=sm_$sm -Werror all-warnings -I"$top/src" \
+  -c tests/cuda_compile_check.cu -o "$out/cuda_compile_check.o"
 echo "check-cuda: tests/cuda_compile_check.cu compiles as device code"
 
 # 2. the kk translation unit against a CUDA Kokkos
@@ -61,7 +66,6 @@ if [ ! -f "$lammps_src/.prepared" ]; then
   exit 1
 fi
 export NVCC_WRAPPER_DEFAULT_COMPILER=${ccbin:-g++}
-export PATH=$(dirname "$nvcc"):$PATH
 cmake -S . -B "$out/build" -DSQUEEZE_LAMMPS_DIR="$lammps_src" -DSQUEEZE_KOKKOS=ON \
       -DCMAKE_CXX_COMPILER="$lammps_src/lib/kokkos/bin/nvcc_wrapper" -DKokkos_ENABLE_CUDA=ON \
       -DKokkos_ENABLE_OPENMP=OFF -DKokkos_ENABLE_SERIAL=ON -DKokkos_ARCH_"$arch"=ON -DBUILD_OMP=OFF \

@@ -705,8 +705,9 @@ void PairSqueezePowerlaw::announce_coefficients()
   for (const auto &h : file.header) {
     const auto at = h.find("DATE:");
     if (at == std::string::npos) continue;
+    // "DATE: YYYY-MM-DD", the first word after the tag (as LAMMPS's potential reader takes it)
     date = h.substr(at);
-    const auto end = date.find(" UNITS:");
+    const auto end = date.find(' ', date.find_first_not_of(' ', 5));
     if (end != std::string::npos) date.erase(end);
     break;
   }

@@ -89,18 +89,23 @@ TEST(SqueezeConventions, UnlikePairOfOneFluidIsMixed)
     else
       EXPECT_EQ(s.fx_first(), 0.0) << "gap " << h << " beyond the mixed gapcut 0.3";
   }
-  // the mixed pair is the like pair's force at the same gap (same fluid, same radii)
-  Scene mixed, given;
-  for (Scene *s : {&mixed, &given}) {
-    s->two_spheres(0.1);
-    s->cmd("pair_style squeeze/powerlaw");
-    s->cmd("pair_coeff 1 1 1.0 0.5 0.2");
-    s->cmd("pair_coeff 2 2 1.0 0.5 0.45");
-  }
-  given.cmd("pair_coeff 1 2 1.0 0.5 0.3");
-  mixed.cmd("run 0 post no");
-  given.cmd("run 0 post no");
-  EXPECT_DOUBLE_EQ(mixed.fx_first(), given.fx_first());
+  // the mixed pair is the like pair's force at the same gap (same fluid, same radii). One
+  // LAMMPS instance at a time: a plugin's styles are registered only in the first of several
+  // instances that live at once.
+  auto force_with = [](const std::string &extra) {
+    Scene s;
+    s.two_spheres(0.1);
+    s.cmd("pair_style squeeze/powerlaw");
+    s.cmd("pair_coeff 1 1 1.0 0.5 0.2");
+    s.cmd("pair_coeff 2 2 1.0 0.5 0.45");
+    if (!extra.empty()) s.cmd(extra);
+    s.cmd("run 0 post no");
+    return s.fx_first();
+  };
+  const double mixed = force_with("");
+  const double given = force_with("pair_coeff 1 2 1.0 0.5 0.3");
+  EXPECT_LT(mixed, 0.0);
+  EXPECT_DOUBLE_EQ(mixed, given);
 }
 
 TEST(SqueezeConventions, UnlikePairOfTwoFluidsIsAnError)
@@ -117,17 +122,18 @@ TEST(SqueezeConventions, UnlikePairOfTwoFluidsIsAnError)
 
 TEST(SqueezeConventions, FixDeformMustRemapVelocities)
 {
-  Scene s;
-  s.two_spheres(0.1);
-  s.cmd("change_box all triclinic");
-  s.cmd("pair_style squeeze/powerlaw");
-  s.cmd("pair_coeff * * 1.0 0.5 0.2");
-  s.cmd("fix 1 all nve/sphere");
-  s.cmd("fix shear all deform 1 xy erate 0.01 remap x");
-  const std::string message = error_of(s, "run 0 post no");
-  EXPECT_THAT(message, HasSubstr("remap v"));
-  EXPECT_THAT(message, HasSubstr("shear"));
-
+  {
+    Scene s;
+    s.two_spheres(0.1);
+    s.cmd("change_box all triclinic");
+    s.cmd("pair_style squeeze/powerlaw");
+    s.cmd("pair_coeff * * 1.0 0.5 0.2");
+    s.cmd("fix 1 all nve/sphere");
+    s.cmd("fix shear all deform 1 xy erate 0.01 remap x");
+    const std::string message = error_of(s, "run 0 post no");
+    EXPECT_THAT(message, HasSubstr("remap v"));
+    EXPECT_THAT(message, HasSubstr("shear"));
+  }
   Scene ok;
   ok.two_spheres(0.1);
   ok.cmd("change_box all triclinic");

@@ -254,7 +254,7 @@ TEST(FreeApproach, ShearThinningChattersWithoutRegularisation)
 namespace {
 // kinetic energy after each of `steps` steps of a dense random suspension with lubrication only
 std::vector<double> suspension_energy(const std::string &style_args, double dt, int steps, bool &failed,
-                                      const std::string &coeff_args = "")
+                                      const std::string &coeff_args = "", double *tau_min = nullptr)
 {
   const char *args[] = {"suspension", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
   auto *lmp = new LAMMPS_NS::LAMMPS(8, const_cast<char **>(args), MPI_COMM_WORLD);
@@ -278,8 +278,14 @@ std::vector<double> suspension_energy(const std::string &style_args, double dt, 
     cmd("fix step all nve");
     cmd("timestep " + std::to_string(dt));
     cmd("thermo 0");
+    // pairs are found at every step in every release (the default delay was 10 before 2022)
+    cmd("neigh_modify delay 0 every 1 check yes");
     cmd("run 0 post no");
     ke.push_back(lammps_get_thermo(lmp, "ke"));
+    if (tau_min) {
+      int dim = 0;
+      *tau_min = *static_cast<double *>(lmp->force->pair->extract("tau_min", dim));
+    }
     for (int k = 0; k < steps; ++k) {
       cmd("run 1 pre no post no");
       const double e = lammps_get_thermo(lmp, "ke");
@@ -304,13 +310,14 @@ TEST(Suspension, LargeTimeStepStableModeNeverAddsEnergy)
   for (std::size_t k = 1; k < ke.size(); ++k)
     EXPECT_LE(ke[k], ke[k - 1] * (1 + 1e-12) + 1e-12 * ke[0]) << "step " << k;
   EXPECT_LT(ke.back(), 0.5 * ke.front());
-  // the plain force at the same time step without regularisation overshoots: energy grows or
-  // the run fails (with the n < 1 default, vreg auto, each pair is capped at the force that stops
-  // it within a step)
-  const auto plain = suspension_energy("", 0.05, 100, failed, "vreg 0");
-  bool grew = failed;
-  for (std::size_t k = 1; k < plain.size(); ++k) grew = grew || plain[k] > plain[k - 1] * (1 + 1e-9);
-  EXPECT_TRUE(grew);
+  // the premise: this time step is beyond the explicit scheme's stability limit 2 tau_min of
+  // the unregularised force (vreg 0) at the start. (Whether the plain mode then gains energy
+  // depends on how the pairs drift apart: it did with the neighbour lists of 2021's default
+  // delay 10, which miss pairs between late rebuilds, and does not with every-step lists.)
+  double tau_min = 0.0;
+  suspension_energy("", 0.05, 0, failed, "vreg 0", &tau_min);
+  ASSERT_FALSE(failed);
+  EXPECT_GT(0.05 / tau_min, 2.0) << "tau_min = " << tau_min;
 }
 
 TEST(Diagnostic, TauMinExtractComputeAndWarning)

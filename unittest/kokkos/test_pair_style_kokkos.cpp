@@ -244,11 +244,16 @@ TEST(PairStyleKokkos, against_reference_and_cpu)
 
   for (const bool newton : {true, false}) {
     const std::string nt = newton ? "newton on" : "newton off";
-    LammpsRun cpu({}, newton);
-    cpu.init();
-    const State cpu_init = state_of(cpu.lmp);
-    cpu.run();
-    const State cpu_run = state_of(cpu.lmp);
+    // one LAMMPS instance at a time: LAMMPS registers a plugin's styles only in the first of
+    // several instances that live at once (its plugin list is per process)
+    State cpu_init, cpu_run;
+    {
+      LammpsRun cpu({}, newton);
+      cpu.init();
+      cpu_init = state_of(cpu.lmp);
+      cpu.run();
+      cpu_run = state_of(cpu.lmp);
+    }
     expect_reference(cpu_init, test_config.init_forces, test_config.init_stress, eps, eps, "cpu init, " + nt);
 
     for (const auto &variant : kokkos_variants()) {
