@@ -76,7 +76,8 @@ std::vector<Variant> kokkos_variants()
 {
   const std::string t = std::to_string(kokkos_threads());
   return {{"kk t" + t + " half", {"-k", "on", "t", t, "-sf", "kk"}, false},
-          {"kk t" + t + " full", {"-k", "on", "t", t, "-sf", "kk", "-pk", "kokkos", "neigh", "full"}, true}};
+          {"kk t" + t + " full", {"-k", "on", "t", t, "-sf", "kk", "-pk", "kokkos", "neigh", "full", "newton", "off"},
+           true}};
 }
 
 struct State {
