@@ -15,6 +15,7 @@
 #include "atom.h"
 #include "exceptions.h"
 #include "force.h"
+#include "info.h"
 #include "input.h"
 #include "lammps.h"
 #include "library.h"
@@ -366,7 +367,7 @@ TEST(Diagnostic, TauMinExtractComputeAndWarning)
 
 TEST(Diagnostic, KokkosStyleReportsTheSameTauMin)
 {
-  if (!LAMMPS_NS::LAMMPS::is_installed_pkg("KOKKOS")) GTEST_SKIP() << "LAMMPS without KOKKOS";
+  if (!LAMMPS_NS::Info::has_package("KOKKOS")) GTEST_SKIP() << "LAMMPS without KOKKOS";
   // the kk style computes tau_min on the device with the same core functions
   auto tau_of = [](bool kokkos) {
     std::vector<const char *> args = {"diag", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
