@@ -17,7 +17,15 @@ cd "$(dirname "$0")"
 top=$(pwd)
 jobs=${JOBS:-$(nproc)}
 release=${LAMMPS_RELEASE:-2021}
-vendor=${SQUEEZE_VENDOR_DIR:-$top/../shared/vendor}
+# third-party sources no registry serves (Kokkos 4.5.01 for 2025): SQUEEZE_VENDOR_DIR, else the
+# workspace's shared/vendor beside this checkout
+vendor=${SQUEEZE_VENDOR_DIR:-}
+if [ -z "$vendor" ]; then
+  for candidate in "$top/../shared/vendor" "$top/../../shared/vendor" /work/shared/vendor; do
+    [ -f "$candidate/kokkos-4.5.01.tar.gz" ] && { vendor=$candidate; break; }
+  done
+fi
+vendor=${vendor:-$top/../shared/vendor}
 
 case "$release" in
   2021) build=${BUILD_DIR:-build} ;;
