@@ -29,8 +29,8 @@ endif()
 # for the cross-check (COLLOID), threads (OPENMP is not needed: KOKKOS provides them).
 set(BUILD_MPI ON CACHE BOOL "")
 set(BUILD_OMP ON CACHE BOOL "")
-set(PKG_GRANULAR ON CACHE BOOL "")
-set(PKG_COLLOID ON CACHE BOOL "")
+set(PKG_GRANULAR ON CACHE BOOL "" FORCE)    # the tests need both
+set(PKG_COLLOID ON CACHE BOOL "" FORCE)
 set(PKG_KOKKOS ${SQUEEZE_KOKKOS} CACHE BOOL "" FORCE)
 set(Kokkos_ENABLE_OPENMP ON CACHE BOOL "")
 set(Kokkos_ENABLE_SERIAL ON CACHE BOOL "")

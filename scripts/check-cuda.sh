@@ -71,10 +71,11 @@ cmake -S . -B "$out/build" -DSQUEEZE_LAMMPS_DIR="$lammps_src" -DSQUEEZE_KOKKOS=O
       -DKokkos_ENABLE_OPENMP=OFF -DKokkos_ENABLE_SERIAL=ON -DKokkos_ARCH_"$arch"=ON -DBUILD_OMP=OFF \
       -DCUDAToolkit_ROOT="$(dirname "$(dirname "$nvcc")")" >"$out/configure.log" 2>&1 ||
   { tail -n 40 "$out/configure.log"; exit 1; }
-objects=$(cd "$out/build/lammps" && grep -o 'CMakeFiles/lammps.dir/[^ :]*squeeze[^ :]*\.cpp\.o' \
-          CMakeFiles/lammps.dir/build.make | sort -u)
+rules=lammps/CMakeFiles/lammps.dir/build.make    # paths in it are relative to the build's top
+objects=$(cd "$out/build" && grep -o 'lammps/CMakeFiles/lammps.dir/[^ :]*squeeze[^ :]*\.cpp\.o' "$rules" |
+          sort -u)
 [ -n "$objects" ] || { echo "check-cuda: our sources are not in the LAMMPS target" >&2; exit 1; }
 for o in $objects; do
-  make -C "$out/build/lammps" -f CMakeFiles/lammps.dir/build.make "$o"
+  make -C "$out/build" -f "$rules" "$o"
   echo "check-cuda: $o compiled for CUDA ($arch)"
 done
