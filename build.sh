@@ -96,8 +96,15 @@ if [ "$mode" = plugin ]; then
   bash scripts/build-plugin.sh "$lammps_dir" "$build/lammps" "$build/plugin"
   cmake -S . -B "$build" -DSQUEEZE_LAMMPS_DIR="$lammps_dir" -DSQUEEZE_LAMMPS_BUILD_DIR="$build/lammps" \
         -DSQUEEZE_PLUGIN_DIR="$build/plugin" ${CMAKE_EXTRA_ARGS:-}
-  lmp=$build/lammps/lmp
   export LAMMPS_PLUGIN_PATH=$build/plugin
+  # build-2025/lmp: that LAMMPS with our plugin on its path, as build/lmp is for 2021
+  cat > "$build/lmp" <<LMP
+#!/bin/sh
+# LAMMPS $release built without our styles, with squeezeplugin.so loaded at start
+LAMMPS_PLUGIN_PATH=$build/plugin\${LAMMPS_PLUGIN_PATH:+:\$LAMMPS_PLUGIN_PATH} exec "$build/lammps/lmp" "\$@"
+LMP
+  chmod +x "$build/lmp"
+  lmp=$build/lmp
 else
   kk_args=(-DSQUEEZE_KOKKOS="$SQUEEZE_KOKKOS")
   cmake -S . -B "$build" -DSQUEEZE_LAMMPS_DIR="$lammps_dir" "${kk_args[@]}" ${CMAKE_EXTRA_ARGS:-}

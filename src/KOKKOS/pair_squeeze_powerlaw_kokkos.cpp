@@ -284,13 +284,12 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
 #define SQUEEZE_KK_JOIN_ARGS(T, a, b) T &a, const T &b
 #endif
 
-// tau = m_eff / (dF/dV) per pair inside gapcut: the CPU class's smallest_relaxation_time() with
-// the same core functions, run where the data lives. A functor, not a lambda: nvcc refuses
+// The diagnostics below (tau_min, paper-form range) scan every listed pair inside gapcut: one
+// base holds the views and the geometry of that scan. Functors, not lambdas: nvcc refuses
 // extended lambdas in protected member functions.
 namespace {
-template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
+template <class DeviceType> struct SqueezePairScan {
   typedef DeviceType device_type;
-  typedef double value_type;
   typedef ArrayTypes<DeviceType> AT;
   typename AT::t_neighbors_2d d_neighbors;
   typename AT::t_int_1d_randomread d_ilist, d_numneigh;
@@ -301,6 +300,30 @@ template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
   typename SqueezeParamsDual<DeviceType>::t_dev_const params;
   double dt;
 
+  // pair (i, its jj-th neighbour) within gapcut: j, centre distance r, (v_i - v_j) . (x_i - x_j)
+  KOKKOS_INLINE_FUNCTION bool inside(const int i, const int jj, int &j, double &r,
+                                     double &dvdx) const
+  {
+    j = d_neighbors(i, jj) & NEIGHMASK;
+    double rsq = 0.0;
+    dvdx = 0.0;
+    for (int d = 0; d < 3; d++) {
+      const double del = x(i, d) - x(j, d);
+      rsq += del * del;
+      dvdx += (v(i, d) - v(j, d)) * del;
+    }
+    const double reach = radius[i] + radius[j] + params(type[i], type[j]).gapcut;
+    if (rsq > reach * reach) return false;
+    r = sqrt(rsq);
+    return true;
+  }
+};
+
+// tau = m_eff / (dF/dV) per pair: the CPU class's smallest_relaxation_time() with the same core
+// functions, run where the data lives
+template <class DeviceType, FormKind KIND>
+struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
+  typedef double value_type;
   KOKKOS_INLINE_FUNCTION void init(double &tau) const { tau = INFINITY; }
   KOKKOS_INLINE_FUNCTION void join(SQUEEZE_KK_JOIN_ARGS(double, tau, other)) const
   {
@@ -308,78 +331,37 @@ template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
   }
   KOKKOS_INLINE_FUNCTION void operator()(const int ii, double &tau) const
   {
-    const int i = d_ilist[ii];
-    for (int jj = 0; jj < d_numneigh[i]; jj++) {
-      const int j = d_neighbors(i, jj) & NEIGHMASK;
-      double rsq = 0.0, dvdx = 0.0;
-      for (int d = 0; d < 3; d++) {
-        const double del = x(i, d) - x(j, d);
-        rsq += del * del;
-        dvdx += (v(i, d) - v(j, d)) * del;
-      }
-      const squeeze::PairParams &p = params(type[i], type[j]);
-      const double reach = radius[i] + radius[j] + p.gapcut;
-      if (rsq > reach * reach) continue;
+    const int i = this->d_ilist[ii];
+    const auto &m = this->rmass;
+    for (int jj = 0; jj < this->d_numneigh[i]; jj++) {
+      int j;
+      double r, dvdx;
+      if (!this->inside(i, jj, j, r, dvdx)) continue;
+      const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
       squeeze::PairGeometry geo;
-      const double stop = squeeze::stop_rate_for(p, rmass[i], rmass[j], dt);
-      double F = squeeze::pair_force<KIND>(p, sqrt(rsq), radius[i], radius[j], dvdx, geo, stop);
+      const double stop = squeeze::stop_rate_for(p, m[i], m[j], this->dt);
+      double F = squeeze::pair_force<KIND>(p, r, this->radius[i], this->radius[j], dvdx, geo, stop);
       const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
       if (speed == 0.0) continue;
       if (F < 0.0) F = -F;
       // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
       const double damping = geo.capped ? stop
                                         : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
-      const double t =
-          squeeze::relaxation_time(rmass[i] * rmass[j] / (rmass[i] + rmass[j]), damping);
+      const double t = squeeze::relaxation_time(m[i] * m[j] / (m[i] + m[j]), damping);
       if (t < tau) tau = t;
     }
   }
 };
-}    // namespace
-
-// minimum over the list and the ranks
-template <class DeviceType>
-template <FormKind KIND>
-double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
-{
-  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
-  SqueezeRelaxationTime<DeviceType, KIND> kernel;
-  kernel.d_neighbors = k_list->d_neighbors;
-  kernel.d_ilist = k_list->d_ilist;
-  kernel.d_numneigh = k_list->d_numneigh;
-  kernel.x = x;
-  kernel.v = v;
-  kernel.radius = radius;
-  kernel.rmass = rmass;
-  kernel.type = type;
-  kernel.params = k_params.template view<DeviceType>();
-  kernel.dt = update->dt;
-  double tau = INFINITY;
-  Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tau);
-  double all = tau;
-  MPI_Allreduce(&tau, &all, 1, MPI_DOUBLE, MPI_MIN, world);
-  return all;
-}
 
 // count, smallest and largest c of the pair evaluations outside [c_lo, c_hi], in one reduction
-// (paid only by decks with a paper form); a functor for the same reason as above
-namespace {
+// (paid only by decks with a paper form)
 struct SqueezeOutsideTally {
   double count, cmin, cmax;
 };
 
-template <class DeviceType, FormKind KIND> struct SqueezeOutsideRange {
-  typedef DeviceType device_type;
+template <class DeviceType, FormKind KIND>
+struct SqueezeOutsideRange : SqueezePairScan<DeviceType> {
   typedef SqueezeOutsideTally value_type;
-  typedef ArrayTypes<DeviceType> AT;
-  typename AT::t_neighbors_2d d_neighbors;
-  typename AT::t_int_1d_randomread d_ilist, d_numneigh;
-  typename AT::t_x_array_randomread x;
-  typename AT::t_v_array_randomread v;
-  typename AT::t_float_1d_randomread radius;
-  typename AT::t_int_1d_randomread type;
-  typename SqueezeParamsDual<DeviceType>::t_dev_const params;
-
   KOKKOS_INLINE_FUNCTION void init(value_type &t) const
   {
     t.count = 0.0;
@@ -394,20 +376,14 @@ template <class DeviceType, FormKind KIND> struct SqueezeOutsideRange {
   }
   KOKKOS_INLINE_FUNCTION void operator()(const int ii, value_type &t) const
   {
-    const int i = d_ilist[ii];
-    for (int jj = 0; jj < d_numneigh[i]; jj++) {
-      const int j = d_neighbors(i, jj) & NEIGHMASK;
-      double rsq = 0.0, dvdx = 0.0;
-      for (int d = 0; d < 3; d++) {
-        const double del = x(i, d) - x(j, d);
-        rsq += del * del;
-        dvdx += (v(i, d) - v(j, d)) * del;
-      }
-      const squeeze::PairParams &p = params(type[i], type[j]);
-      const double reach = radius[i] + radius[j] + p.gapcut;
-      if (rsq > reach * reach) continue;
+    const int i = this->d_ilist[ii];
+    for (int jj = 0; jj < this->d_numneigh[i]; jj++) {
+      int j;
+      double r, dvdx;
+      if (!this->inside(i, jj, j, r, dvdx)) continue;
+      const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
       squeeze::PairGeometry geo;
-      squeeze::pair_force<KIND>(p, sqrt(rsq), radius[i], radius[j], dvdx, geo);
+      squeeze::pair_force<KIND>(p, r, this->radius[i], this->radius[j], dvdx, geo);
       if (!(geo.c < p.form.c_lo || geo.c > p.form.c_hi)) continue;
       t.count += 1.0;
       if (geo.c < t.cmin) t.cmin = geo.c;
@@ -417,21 +393,45 @@ template <class DeviceType, FormKind KIND> struct SqueezeOutsideRange {
 };
 }    // namespace
 
+// the views of this step into a scan functor
+template <class DeviceType>
+template <class Scan>
+void PairSqueezePowerlawKokkos<DeviceType>::fill_scan(Scan &scan)
+{
+  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
+  scan.d_neighbors = k_list->d_neighbors;
+  scan.d_ilist = k_list->d_ilist;
+  scan.d_numneigh = k_list->d_numneigh;
+  scan.x = x;
+  scan.v = v;
+  scan.radius = radius;
+  scan.rmass = rmass;
+  scan.type = type;
+  scan.params = k_params.template view<DeviceType>();
+  scan.dt = update->dt;
+}
+
+// minimum over the list and the ranks
+template <class DeviceType>
+template <FormKind KIND>
+double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
+{
+  SqueezeRelaxationTime<DeviceType, KIND> kernel;
+  fill_scan(kernel);
+  double tau = INFINITY;
+  Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tau);
+  double all = tau;
+  MPI_Allreduce(&tau, &all, 1, MPI_DOUBLE, MPI_MIN, world);
+  return all;
+}
+
 template <class DeviceType>
 template <FormKind KIND>
 void PairSqueezePowerlawKokkos<DeviceType>::count_outside_range_kk(double &count, double &cmin,
                                                                    double &cmax)
 {
-  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
   SqueezeOutsideRange<DeviceType, KIND> kernel;
-  kernel.d_neighbors = k_list->d_neighbors;
-  kernel.d_ilist = k_list->d_ilist;
-  kernel.d_numneigh = k_list->d_numneigh;
-  kernel.x = x;
-  kernel.v = v;
-  kernel.radius = radius;
-  kernel.type = type;
-  kernel.params = k_params.template view<DeviceType>();
+  fill_scan(kernel);
   SqueezeOutsideTally tally{0.0, INFINITY, 0.0};
   Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tally);
   count = tally.count;

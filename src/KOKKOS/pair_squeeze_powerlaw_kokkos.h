@@ -222,6 +222,7 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR>
   void launch(EV_FLOAT &ev);
   template <class Kernel> void fill_kernel(Kernel &kernel);
+  template <class Scan> void fill_scan(Scan &scan);    // the diagnostics' pair scans
 
   friend void pair_virial_fdotr_compute<PairSqueezePowerlawKokkos>(PairSqueezePowerlawKokkos *);
 };
