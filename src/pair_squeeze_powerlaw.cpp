@@ -389,9 +389,8 @@ void PairSqueezePowerlaw::find_held_atoms()
   }
 }
 
-// The solver's pairs from the neighbour list: frozen geometry, damper law, v* approach speed,
-// gap guard. No cap of vreg auto here: the implicit step needs none, and the cap, which depends
-// on dt, would bias the force; an explicit vreg is kept.
+// The solver's pairs from the neighbour list (squeeze::implicit_pair: frozen geometry, damper
+// law, v* approach speed, gap guard)
 template <FormKind KIND> void PairSqueezePowerlaw::build_implicit_pairs()
 {
   const double *const *const x = atom->x;
@@ -415,23 +414,16 @@ template <FormKind KIND> void PairSqueezePowerlaw::build_implicit_pairs()
       const squeeze::PairParams &p = params[type[i] * stride + type[j]];
       const double reach = radius[i] + radius[j] + p.gapcut;
       if (rsq > reach * reach) continue;
-      squeeze::ImplicitPair q;
-      squeeze::PairGeometry geo;
-      const double r = std::sqrt(rsq);
-      const double A = squeeze::pair_damper_coefficient<KIND>(p, r, radius[i], radius[j], geo);
+      // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
+      const double mu = squeeze::implicit_reduced_mass(mass_of(i), mass_of(j),
+                                                       accel[4 * i + 3] != 0.0,
+                                                       accel[4 * j + 3] != 0.0);
+      squeeze::ImplicitPair q = squeeze::implicit_pair<KIND>(
+          p, del, std::sqrt(rsq), radius[i], radius[j], &vstar[3 * i], &vstar[3 * j], mu, dt);
       q.i = i;
       q.j = j;
       q.to_j = (newton || j < nlocal) ? 1 : 0;
       q.weight = q.to_j ? 1.0 : 0.5;
-      for (int d = 0; d < 3; d++) q.e[d] = del[d] * geo.rinv;
-      q.law = squeeze::damper_law(A, p.n, p.vreg);
-      q.vstar = 0.0;
-      for (int d = 0; d < 3; d++) q.vstar -= (vstar[3 * i + d] - vstar[3 * j + d]) * q.e[d];
-      // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
-      const double mi = mass_of(i), mj = mass_of(j);
-      const bool hi = accel[4 * i + 3] != 0.0, hj = accel[4 * j + 3] != 0.0;
-      const double mu = hi ? mj : (hj ? mi : mi * mj / (mi + mj));
-      squeeze::implicit_guard(q, geo.gap, geo.floor, mu, dt);
       ipairs.push_back(q);
     }
   }
@@ -492,29 +484,13 @@ void PairSqueezePowerlaw::stable_step(int vflag)
   }
 
   PairComm pc{this, world, force->newton_pair != 0};
-  squeeze::ImplicitSolver<PairComm> solver(ipairs, nlocal, nall, mdt.data(), pc);
+  squeeze::ImplicitSolver<squeeze::SerialExec, PairComm> solver(
+      ipairs.data(), static_cast<int>(ipairs.size()), nlocal, nall, mdt.data(), pc, iwork);
   squeeze::ImplicitSettings set;
   set.tol = stable_tol;
   set.max_newton = stable_iter;
-  const squeeze::ImplicitStats st = solver.solve(usol, set);
-  ++stat_solves;
-  stat_newton += st.newton;
-  stat_cg += st.cg;
-  stat_guard += st.guard_rounds > 0 ? 1 : 0;
-  stat_newton_max = MAX(stat_newton_max, st.newton);
-  stat_residual_max = MAX(stat_residual_max, st.residual);
-  if (!st.converged || st.guard_violations) {
-    ++stat_unconverged;
-    if (comm->me == 0 && warned_unconverged < 10)
-      error->warning(
-          FLERR,
-          "pair squeeze/powerlaw: stable step {} did not converge: relative residual {:.3g} "
-          "after {} Newton iterations (stable_tol {:.3g}, stable_iter {}), {} pairs closing "
-          "below half the gap floor; raise stable_iter or reduce the time step{}",
-          update->ntimestep, st.residual, st.newton, stable_tol, stable_iter, st.guard_violations,
-          warned_unconverged == 9 ? " (further warnings of this run suppressed)" : "");
-    ++warned_unconverged;
-  }
+  const squeeze::ImplicitStats st = solver.solve(usol.data(), set);
+  record_solve(st);
 
   // the implicit pair forces into f (held components keep what their fix set) and the virial
   fimpl.assign(n3, 0.0);
@@ -533,10 +509,9 @@ void PairSqueezePowerlaw::stable_step(int vflag)
       if (q.to_j) fimpl[3 * q.j + d] -= fc[d];
     }
     if (vglobal || vatom || cvatom) {
-      double del[3];
+      double del[3], w6[6];
       for (int d = 0; d < 3; d++) del[d] = atom->x[q.i][d] - atom->x[q.j][d];
-      const double w6[6] = {del[0] * fc[0], del[1] * fc[1], del[2] * fc[2],
-                            del[0] * fc[1], del[0] * fc[2], del[1] * fc[2]};
+      squeeze::implicit_pair_virial(q, del, w6);
       if (vglobal)
         for (int c = 0; c < 6; c++) top->virial[c] += q.weight * w6[c];
       if (vatom)
@@ -556,6 +531,29 @@ void PairSqueezePowerlaw::stable_step(int vflag)
   for (int i = 0; i < nlocal; i++)
     for (int d = 0; d < 3; d++)
       if (!(held[i] & (1 << d)) || (held[i] & 8)) f[i][d] += fimpl[3 * i + d];
+}
+
+// Statistics of one solve for the log line, and the warning where it did not converge
+void PairSqueezePowerlaw::record_solve(const squeeze::ImplicitStats &st)
+{
+  ++stat_solves;
+  stat_newton += st.newton;
+  stat_cg += st.cg;
+  stat_guard += st.guard_rounds > 0 ? 1 : 0;
+  stat_newton_max = MAX(stat_newton_max, st.newton);
+  stat_residual_max = MAX(stat_residual_max, st.residual);
+  if (!st.converged || st.guard_violations) {
+    ++stat_unconverged;
+    if (comm->me == 0 && warned_unconverged < 10)
+      error->warning(
+          FLERR,
+          "pair squeeze/powerlaw: stable step {} did not converge: relative residual {:.3g} "
+          "after {} Newton iterations (stable_tol {:.3g}, stable_iter {}), {} pairs closing "
+          "below half the gap floor; raise stable_iter or reduce the time step{}",
+          update->ntimestep, st.residual, st.newton, stable_tol, stable_iter, st.guard_violations,
+          warned_unconverged == 9 ? " (further warnings of this run suppressed)" : "");
+    ++warned_unconverged;
+  }
 }
 
 // The solver's iterations since the last report, with the stiffness log line

@@ -101,6 +101,7 @@ class PairSqueezePowerlaw : public Pair {
   std::vector<double> accel;    // per atom x 4: non-lubrication acceleration, held flag
   std::vector<double> vstar, mdt, usol, fimpl;    // per atom x 3 (mdt: owned)
   std::vector<squeeze::ImplicitPair> ipairs;
+  squeeze::ImplicitWorkspace<squeeze::SerialExec> iwork;
   std::vector<int> held;    // per owned atom: bits 0-2 force set by a fix, bit 3 not moved
   // which fixes hold atoms, found at init: integrators' groups, fix move, setforce, freeze
   int integrate_groups, move_groups;
@@ -126,6 +127,7 @@ class PairSqueezePowerlaw : public Pair {
   template <squeeze::FormKind KIND> double smallest_relaxation_time();
   void report_stiffness();
   void report_solver();
+  void record_solve(const squeeze::ImplicitStats &st);
 
   // paper forms (A4, A5, B3) outside the file's c range, where f is continued
   // (squeeze::paper_form_continued): pair evaluations counted per run and in all, with the
@@ -140,7 +142,7 @@ class PairSqueezePowerlaw : public Pair {
   void announce_coefficients();
 
  public:
-  void stable_step(int vflag);
+  virtual void stable_step(int vflag);    // the kk style runs it on its device
   // ID of the internal fix of this instance's stable mode
   std::string stable_fix_id() const { return "SQUEEZE_STABLE_" + std::to_string(instance_me); }
   void comm_array(double *data, int width, bool forward);

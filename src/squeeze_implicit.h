@@ -178,50 +178,123 @@ SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, 
   }
 }
 
+// Approach speed -(w_i - w_j) . e that the per-atom velocities w give the pair
+SQUEEZE_FUNCTION double pair_approach(const ImplicitPair &q, const double *w)
+{
+  const double *wi = w + 3 * q.i, *wj = w + 3 * q.j;
+  return -((wi[0] - wj[0]) * q.e[0] + (wi[1] - wj[1]) * q.e[1] + (wi[2] - wj[2]) * q.e[2]);
+}
+
+// K sums of one reduction. Kokkos reduces a lambda's value through += (Kokkos 3: also on
+// volatile operands) and starts from the default constructor.
+template <int K> struct Sums {
+  double v[K];
+  SQUEEZE_FUNCTION Sums()
+  {
+    for (int k = 0; k < K; k++) v[k] = 0.0;
+  }
+  SQUEEZE_FUNCTION void operator+=(const Sums &o)
+  {
+    for (int k = 0; k < K; k++) v[k] += o.v[k];
+  }
+#if defined(KOKKOS_VERSION) && KOKKOS_VERSION < 40000
+  SQUEEZE_FUNCTION void operator+=(const volatile Sums &o) volatile
+  {
+    for (int k = 0; k < K; k++) v[k] += o.v[k];
+  }
+#endif
+};
+
+// The solver's loops: every pass over the pairs or the degrees of freedom is one for_each or one
+// sum of a lambda, and a pair adds into a per-atom array through add(). These run them in
+// order on the host (the CPU style, the core tests); the Kokkos style supplies the same members
+// as parallel kernels with atomic adds and device vectors (KOKKOS/squeeze_implicit_kokkos.h).
+struct SerialExec {
+  using Vec = std::vector<double>;
+  static double *data(Vec &v) { return v.data(); }
+  static void assign(Vec &v, std::size_t n, double value) { v.assign(n, value); }
+  template <class F> void for_each(int n, const F &f) const
+  {
+    for (int k = 0; k < n; k++) f(k);
+  }
+  template <class S, class F> void sum(int n, const F &f, S &s) const
+  {
+    for (int k = 0; k < n; k++) f(k, s);
+  }
+  static void add(double &a, double value) { a += value; }
+};
+
+#if defined(KOKKOS_LAMBDA)
+#define SQUEEZE_LAMBDA KOKKOS_LAMBDA
+#else
+#define SQUEEZE_LAMBDA [=]
+#endif
+
 /* Comm must provide (the pair style: LAMMPS communication; tests: serial, no ghosts)
      void forward(double *data, int width);  // owners' values -> their ghost copies
      void reverse(double *data, int width);  // ghost entries added to their owners
      void sum(double *data, int count);      // global sums, in place
-   Arrays hold `width` values per atom, owned atoms first (nlocal), then ghosts (nall).
-   mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one. u[3 nall]: on entry the initial
-   guess (held entries 0; ghosts are filled here), on return the solution. */
-template <class Comm> class ImplicitSolver {
+   Arrays hold `width` values per atom, owned atoms first (nlocal), then ghosts (nall), in the
+   memory Exec's loops run in. mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one.
+   u[3 nall]: on entry the initial guess (held entries 0; ghosts are filled here), on return the
+   solution. pairs[npairs]: the pairs, whose speed, slope and force the solve leaves at the
+   solution.
+   Every loop body is a lambda that sees locals only (the solver object stays on the host), so
+   the members are public: CUDA's device lambdas may not sit in private member functions. */
+// The solver's work vectors, kept by a caller that solves every step (no allocation per solve)
+template <class Exec> struct ImplicitWorkspace {
+  typename Exec::Vec g, p, r, z, d, q, zero, block;
+};
+
+template <class Exec, class Comm> class ImplicitSolver {
  public:
-  ImplicitSolver(std::vector<ImplicitPair> &pairs_, int nlocal_, int nall_, const double *mdt_,
-                 Comm &comm_) :
+  using Vec = typename Exec::Vec;
+
+  ImplicitSolver(ImplicitPair *pairs_, int npairs_, int nlocal_, int nall_, const double *mdt_,
+                 Comm &comm_, ImplicitWorkspace<Exec> &work, const Exec &exec_ = Exec()) :
       pairs(pairs_),
-      nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_)
+      npairs(npairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_), exec(exec_),
+      g(work.g), p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), zero(work.zero),
+      block(work.block)
   {
   }
 
-  ImplicitStats solve(std::vector<double> &u, const ImplicitSettings &set)
+  ImplicitStats solve(double *u, const ImplicitSettings &set)
   {
     ImplicitStats st;
     const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
-    u.resize(n3, 0.0);
-    g.assign(n3, 0.0);
-    p.assign(n3, 0.0);
-    for (int i = 0; i < 3 * nlocal; i++)
-      if (mdt[i] == 0.0) u[i] = 0.0;
-    comm.forward(u.data(), 3);
+    Exec::assign(g, n3, 0.0);
+    Exec::assign(p, n3, 0.0);
+    const double *m = mdt;
+    exec.for_each(3 * nlocal, SQUEEZE_LAMBDA(const int k) {
+      if (m[k] == 0.0) u[k] = 0.0;
+    });
+    comm.forward(u, 3);
     // the guess or zero, whichever is lower
     {
-      std::vector<double> zero(n3, 0.0);
+      Exec::assign(zero, n3, 0.0);
+      double *z0 = Exec::data(zero);
       double phi_guess = 0, d_guess = 0, phi_zero = 0, d_zero = 0;
-      line_values(u, zero, 0.0, phi_guess, d_guess);
-      line_values(zero, zero, 0.0, phi_zero, d_zero);
-      if (phi_zero < phi_guess) u.swap(zero);
+      line_values(u, z0, 0.0, phi_guess, d_guess);
+      line_values(z0, z0, 0.0, phi_zero, d_zero);
+      if (phi_zero < phi_guess)
+        exec.for_each(static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] = 0.0; });
     }
     // speed scale of the scene: RMS over the pairs of the approach speeds that v* and u give
     {
-      double sums[2] = {0, 0};
-      for (const auto &q : pairs) {
-        const double V = q.vstar + approach(q, u.data());
-        sums[0] += q.weight * (q.vstar * q.vstar + V * V);
-        sums[1] += 2.0 * q.weight;
-      }
-      comm.sum(sums, 2);
-      speed_floor = sums[1] > 0.0 ? 1e-3 * std::sqrt(sums[0] / sums[1]) : 0.0;
+      const ImplicitPair *P = pairs;
+      Sums<2> s;
+      exec.sum(
+          npairs,
+          SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
+            const ImplicitPair &q = P[k];
+            const double V = q.vstar + pair_approach(q, u);
+            acc.v[0] += q.weight * (q.vstar * q.vstar + V * V);
+            acc.v[1] += 2.0 * q.weight;
+          },
+          s);
+      comm.sum(s.v, 2);
+      speed_floor = s.v[1] > 0.0 ? 1e-3 * std::sqrt(s.v[0] / s.v[1]) : 0.0;
       last_residual = 1.0;
     }
     for (int round = 0; round <= set.max_guard; ++round) {
@@ -237,241 +310,272 @@ template <class Comm> class ImplicitSolver {
         ++st.newton;
         const double eta = std::fmin(0.1, std::sqrt(st.residual));
         st.cg += newton_direction(eta, set.max_cg);
-        comm.forward(p.data(), 3);
+        double *pd = Exec::data(p);
+        comm.forward(pd, 3);
         const double alpha = line_search(u);
-        for (std::size_t k = 0; k < n3; ++k) u[k] += alpha * p[k];
+        exec.for_each(static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] += alpha * pd[k]; });
       }
       if (!done) st.residual = gradient(u);
       st.converged = st.residual <= set.tol;
       // gap guard: raise the multipliers of the pairs that close too far; done when none does
-      int viol = 0;
-      for (auto &q : pairs) {
-        if (!(q.v_max < INFINITY)) continue;
-        if (q.speed > q.v_accept) ++viol;
-      }
-      double v = viol;
-      comm.sum(&v, 1);
-      st.guard_violations = static_cast<int>(v);
+      ImplicitPair *P = pairs;
+      Sums<1> viol;
+      exec.sum(
+          npairs,
+          SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
+            if (P[k].v_max < INFINITY && P[k].speed > P[k].v_accept) acc.v[0] += 1.0;
+          },
+          viol);
+      comm.sum(viol.v, 1);
+      st.guard_violations = static_cast<int>(viol.v[0]);
       if (st.guard_violations == 0 || round == set.max_guard) break;
-      for (auto &q : pairs)
-        if (q.v_max < INFINITY) q.lambda = guard_force(q, q.speed);
+      exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+        if (P[k].v_max < INFINITY) P[k].lambda = guard_force(P[k], P[k].speed);
+      });
     }
     return st;
   }
 
- private:
-  std::vector<ImplicitPair> &pairs;
-  const int nlocal, nall;
+  ImplicitPair *pairs;
+  const int npairs, nlocal, nall;
   const double *mdt;
   Comm &comm;
-  std::vector<double> g, p, r, z, d, q, x, block;
+  Exec exec;
+  Vec &g, &p, &r, &z, &d, &q, &zero, &block;    // gradient, Newton step, CG vectors, blocks
   double speed_floor = 0.0;      // n < 1: the Newton matrix takes dF/dV at no lower speed (times
   double last_residual = 1.0;    // the relative residual of the last iterate)
 
-  static double approach(const ImplicitPair &q, const double *w)
-  {
-    const double *wi = w + 3 * q.i, *wj = w + 3 * q.j;
-    return -((wi[0] - wj[0]) * q.e[0] + (wi[1] - wj[1]) * q.e[1] + (wi[2] - wj[2]) * q.e[2]);
-  }
-
   // gradient of Phi at u into g (owned), pair speeds, forces and Newton slopes; the relative
   // residual |g| / (|m u / dt| + |sum of pair forces|) over the free degrees of freedom
-  double gradient(const std::vector<double> &u)
+  double gradient(const double *u)
   {
-    std::fill(g.begin(), g.end(), 0.0);
-    for (auto &q : pairs) {
-      const double V = q.vstar + approach(q, u.data());
+    Exec::assign(g, 3 * static_cast<std::size_t>(nall), 0.0);
+    double *G = Exec::data(g);
+    ImplicitPair *P = pairs;
+    // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
+    // near zero flip its sign from one iterate to the next (sqrt-like), or get trapped there.
+    // Far from the solution (relative residual above 1e-2), and for a pair whose speed changed
+    // sign since the last iterate, the Newton matrix takes the secant slope F / V instead,
+    // which is larger than dF/dV for n < 1 and never reverses a pair's speed in the model (a
+    // Picard step); otherwise dF/dV (quadratic convergence). Both with a floor on the speed,
+    // 1e-3 of the RMS approach speed of all pairs times the residual.
+    const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
+    const bool far = last_residual > 1e-2;
+    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+      ImplicitPair &q = P[k];
+      const double V = q.vstar + pair_approach(q, u);
       q.speed = V;
       q.force = damper_force(q.law, V) + guard_force(q, V);
-      // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
-      // near zero flip its sign from one iterate to the next (sqrt-like), or get trapped there.
-      // Far from the solution (relative residual above 1e-2), and for a pair whose speed changed
-      // sign since the last iterate, the Newton matrix takes the secant slope F / V instead,
-      // which is larger than dF/dV for n < 1 and never reverses a pair's speed in the model (a
-      // Picard step); otherwise dF/dV (quadratic convergence). Both with a floor on the speed,
-      // 1e-3 of the RMS approach speed of all pairs times the residual.
-      const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
       const double Vm = std::fabs(V) < floor_now ? floor_now : std::fabs(V);
-      double k;
+      double slope;
       if (q.law.n < 1.0) {
         // the secant also for a pair whose speed changed sign since the last iterate
-        const bool secant = last_residual > 1e-2 || !(V * q.last_speed > 0.0);
-        k = secant ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
+        const bool secant = far || !(V * q.last_speed > 0.0);
+        slope = secant ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
       } else {
-        k = damper_slope(q.law, V);
+        slope = damper_slope(q.law, V);
       }
       q.last_speed = V;
-      if (!(k <= q.k_cap)) k = q.k_cap;
-      if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) k += q.rho;
-      q.slope = k;
+      if (!(slope <= q.k_cap)) slope = q.k_cap;
+      if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) slope += q.rho;
+      q.slope = slope;
       for (int c = 0; c < 3; c++) {
-        g[3 * q.i + c] -= q.force * q.e[c];
-        if (q.to_j) g[3 * q.j + c] += q.force * q.e[c];
+        Exec::add(G[3 * q.i + c], -q.force * q.e[c]);
+        if (q.to_j) Exec::add(G[3 * q.j + c], q.force * q.e[c]);
       }
-    }
-    comm.reverse(g.data(), 3);
-    double norms[3] = {0, 0, 0};    // |g|^2, |m u / dt|^2, |pair forces|^2
-    for (int k = 0; k < 3 * nlocal; k++) {
-      if (mdt[k] == 0.0) {
-        g[k] = 0.0;
-        continue;
-      }
-      const double inertia = mdt[k] * u[k];
-      norms[1] += inertia * inertia;
-      norms[2] += g[k] * g[k];
-      g[k] += inertia;
-      norms[0] += g[k] * g[k];
-    }
-    comm.sum(norms, 3);
-    if (norms[0] == 0.0) return 0.0;
-    return std::sqrt(norms[0]) / (std::sqrt(norms[1]) + std::sqrt(norms[2]));
+    });
+    comm.reverse(G, 3);
+    const double *m = mdt;
+    Sums<3> norms;    // |g|^2, |m u / dt|^2, |pair forces|^2
+    exec.sum(
+        3 * nlocal,
+        SQUEEZE_LAMBDA(const int k, Sums<3> &acc) {
+          if (m[k] == 0.0) {
+            G[k] = 0.0;
+            return;
+          }
+          const double inertia = m[k] * u[k];
+          acc.v[1] += inertia * inertia;
+          acc.v[2] += G[k] * G[k];
+          G[k] += inertia;
+          acc.v[0] += G[k] * G[k];
+        },
+        norms);
+    comm.sum(norms.v, 3);
+    if (norms.v[0] == 0.0) return 0.0;
+    return std::sqrt(norms.v[0]) / (std::sqrt(norms.v[1]) + std::sqrt(norms.v[2]));
   }
 
   // out = H w over the owned atoms (w needs its ghosts)
-  void product(const std::vector<double> &w, std::vector<double> &out)
+  void product(const double *w, double *out)
   {
-    std::fill(out.begin(), out.end(), 0.0);
-    for (const auto &q : pairs) {
-      const double s = -q.slope * approach(q, w.data());    // slope * (w_i - w_j) . e
+    const ImplicitPair *P = pairs;
+    const double *m = mdt;
+    exec.for_each(3 * nall, SQUEEZE_LAMBDA(const int k) { out[k] = 0.0; });
+    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+      const ImplicitPair &q = P[k];
+      const double s = -q.slope * pair_approach(q, w);    // slope * (w_i - w_j) . e
       for (int c = 0; c < 3; c++) {
-        out[3 * q.i + c] += s * q.e[c];
-        if (q.to_j) out[3 * q.j + c] -= s * q.e[c];
+        Exec::add(out[3 * q.i + c], s * q.e[c]);
+        if (q.to_j) Exec::add(out[3 * q.j + c], -s * q.e[c]);
       }
-    }
-    comm.reverse(out.data(), 3);
-    for (int k = 0; k < 3 * nlocal; k++) out[k] = mdt[k] == 0.0 ? 0.0 : out[k] + mdt[k] * w[k];
+    });
+    comm.reverse(out, 3);
+    exec.for_each(3 * nlocal, SQUEEZE_LAMBDA(const int k) {
+      out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k];
+    });
   }
 
   // 3x3 blocks of H per owned atom, inverted (held rows and columns: identity)
   void build_preconditioner()
   {
-    block.assign(6 * static_cast<std::size_t>(nall), 0.0);
-    for (const auto &q : pairs) {
+    Exec::assign(block, 6 * static_cast<std::size_t>(nall), 0.0);
+    double *Bl = Exec::data(block);
+    const ImplicitPair *P = pairs;
+    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+      const ImplicitPair &q = P[k];
       const double *e = q.e;
       const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
                            e[0] * e[1], e[0] * e[2], e[1] * e[2]};
       for (int c = 0; c < 6; c++) {
-        block[6 * q.i + c] += q.slope * b[c];
-        if (q.to_j) block[6 * q.j + c] += q.slope * b[c];
+        Exec::add(Bl[6 * q.i + c], q.slope * b[c]);
+        if (q.to_j) Exec::add(Bl[6 * q.j + c], q.slope * b[c]);
+      }
+    });
+    comm.reverse(Bl, 6);
+    const double *m = mdt;
+    exec.for_each(nlocal, SQUEEZE_LAMBDA(const int i) { invert_block(Bl + 6 * i, m + 3 * i); });
+  }
+
+  // one atom's block B (xx yy zz xy xz yz) plus its masses w, replaced by its inverse
+  static SQUEEZE_FUNCTION void invert_block(double *B, const double *w)
+  {
+    // full symmetric matrix, held rows/columns replaced by the identity
+    double M[3][3] = {{B[0], B[3], B[4]}, {B[3], B[1], B[5]}, {B[4], B[5], B[2]}};
+    for (int a = 0; a < 3; a++) {
+      if (w[a] == 0.0) {
+        for (int b2 = 0; b2 < 3; b2++) M[a][b2] = M[b2][a] = 0.0;
+        M[a][a] = 1.0;
+      } else {
+        M[a][a] += w[a];
       }
     }
-    comm.reverse(block.data(), 6);
-    for (int i = 0; i < nlocal; i++) {
-      double *B = &block[6 * i];
-      const double *w = mdt + 3 * i;
-      // full symmetric matrix, held rows/columns replaced by the identity
-      double M[3][3] = {{B[0], B[3], B[4]}, {B[3], B[1], B[5]}, {B[4], B[5], B[2]}};
-      for (int a = 0; a < 3; a++) {
-        if (w[a] == 0.0) {
-          for (int b2 = 0; b2 < 3; b2++) M[a][b2] = M[b2][a] = 0.0;
-          M[a][a] = 1.0;
-        } else {
-          M[a][a] += w[a];
-        }
-      }
-      // inverse of the SPD 3x3 by cofactors
-      const double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
-      const double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
-      const double c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
-      const double det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
-      const double inv = 1.0 / det;
-      B[0] = c00 * inv;
-      B[1] = (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * inv;
-      B[2] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * inv;
-      B[3] = c01 * inv;                                        // (1,0) = (0,1)
-      B[4] = c02 * inv;                                        // (2,0)
-      B[5] = (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * inv;    // (2,1)
-      if (!(det > 0.0) || !std::isfinite(inv)) {
-        // degenerate (should not happen: the mass term is positive): plain Jacobi
-        B[3] = B[4] = B[5] = 0.0;
-        for (int a = 0; a < 3; a++) B[a] = 1.0 / M[a][a];
-      }
+    // inverse of the SPD 3x3 by cofactors
+    const double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
+    const double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
+    const double c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
+    const double det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
+    const double inv = 1.0 / det;
+    B[0] = c00 * inv;
+    B[1] = (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * inv;
+    B[2] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * inv;
+    B[3] = c01 * inv;                                        // (1,0) = (0,1)
+    B[4] = c02 * inv;                                        // (2,0)
+    B[5] = (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * inv;    // (2,1)
+    if (!(det > 0.0) || !std::isfinite(inv)) {
+      // degenerate (should not happen: the mass term is positive): plain Jacobi
+      B[3] = B[4] = B[5] = 0.0;
+      for (int a = 0; a < 3; a++) B[a] = 1.0 / M[a][a];
     }
   }
 
-  void precondition(const std::vector<double> &in, std::vector<double> &out) const
+  // out = B^-1 in with the inverted blocks, held components 0; returns the sums in.out, in.in
+  Sums<2> precondition(const double *in, double *out)
   {
-    for (int i = 0; i < nlocal; i++) {
-      const double *B = &block[6 * i];
-      const double *a = &in[3 * i];
-      out[3 * i] = B[0] * a[0] + B[3] * a[1] + B[4] * a[2];
-      out[3 * i + 1] = B[3] * a[0] + B[1] * a[1] + B[5] * a[2];
-      out[3 * i + 2] = B[4] * a[0] + B[5] * a[1] + B[2] * a[2];
-      for (int c = 0; c < 3; c++)
-        if (mdt[3 * i + c] == 0.0) out[3 * i + c] = 0.0;
-    }
+    const double *Bl = Exec::data(block), *m = mdt;
+    Sums<2> s;
+    exec.sum(
+        nlocal,
+        SQUEEZE_LAMBDA(const int i, Sums<2> &acc) {
+          const double *B = Bl + 6 * i;
+          const double *a = in + 3 * i;
+          double *o = out + 3 * i;
+          o[0] = B[0] * a[0] + B[3] * a[1] + B[4] * a[2];
+          o[1] = B[3] * a[0] + B[1] * a[1] + B[5] * a[2];
+          o[2] = B[4] * a[0] + B[5] * a[1] + B[2] * a[2];
+          for (int c = 0; c < 3; c++) {
+            if (m[3 * i + c] == 0.0) o[c] = 0.0;
+            acc.v[0] += a[c] * o[c];
+            acc.v[1] += a[c] * a[c];
+          }
+        },
+        s);
+    comm.sum(s.v, 2);
+    return s;
   }
 
   // p = -H^-1 g by preconditioned CG to relative residual eta; returns the iterations
   int newton_direction(double eta, int max_cg)
   {
     const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+    const int n3l = 3 * nlocal;
     build_preconditioner();
-    r.assign(n3, 0.0);
-    z.assign(n3, 0.0);
-    d.assign(n3, 0.0);
-    q.assign(n3, 0.0);
-    std::fill(p.begin(), p.end(), 0.0);
-    for (int k = 0; k < 3 * nlocal; k++) r[k] = -g[k];
-    precondition(r, z);
-    double sums[2] = {0, 0};
-    for (int k = 0; k < 3 * nlocal; k++) {
-      sums[0] += r[k] * z[k];
-      sums[1] += r[k] * r[k];
-    }
-    comm.sum(sums, 2);
-    double rz = sums[0];
-    const double r0 = std::sqrt(sums[1]);
+    Exec::assign(r, n3, 0.0);
+    Exec::assign(z, n3, 0.0);
+    Exec::assign(d, n3, 0.0);
+    Exec::assign(q, n3, 0.0);
+    Exec::assign(p, n3, 0.0);
+    double *R = Exec::data(r), *Z = Exec::data(z), *D = Exec::data(d), *Q = Exec::data(q),
+           *Pv = Exec::data(p);
+    const double *G = Exec::data(g);
+    exec.for_each(n3l, SQUEEZE_LAMBDA(const int k) { R[k] = -G[k]; });
+    Sums<2> s = precondition(R, Z);
+    double rz = s.v[0];
+    const double r0 = std::sqrt(s.v[1]);
     if (r0 == 0.0) return 0;
-    for (int k = 0; k < 3 * nlocal; k++) d[k] = z[k];
+    exec.for_each(n3l, SQUEEZE_LAMBDA(const int k) { D[k] = Z[k]; });
     int it = 0;
     while (it < max_cg) {
       ++it;
-      comm.forward(d.data(), 3);
-      product(d, q);
-      double dq = 0.0;
-      for (int k = 0; k < 3 * nlocal; k++) dq += d[k] * q[k];
-      comm.sum(&dq, 1);
-      if (!(dq > 0.0)) break;
-      const double alpha = rz / dq;
-      for (int k = 0; k < 3 * nlocal; k++) {
-        p[k] += alpha * d[k];
-        r[k] -= alpha * q[k];
-      }
-      precondition(r, z);
-      sums[0] = sums[1] = 0.0;
-      for (int k = 0; k < 3 * nlocal; k++) {
-        sums[0] += r[k] * z[k];
-        sums[1] += r[k] * r[k];
-      }
-      comm.sum(sums, 2);
-      if (std::sqrt(sums[1]) <= eta * r0) break;
-      const double beta = sums[0] / rz;
-      rz = sums[0];
-      for (int k = 0; k < 3 * nlocal; k++) d[k] = z[k] + beta * d[k];
+      comm.forward(D, 3);
+      product(D, Q);
+      Sums<1> dq;
+      exec.sum(
+          n3l, SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += D[k] * Q[k]; }, dq);
+      comm.sum(dq.v, 1);
+      if (!(dq.v[0] > 0.0)) break;
+      const double alpha = rz / dq.v[0];
+      exec.for_each(n3l, SQUEEZE_LAMBDA(const int k) {
+        Pv[k] += alpha * D[k];
+        R[k] -= alpha * Q[k];
+      });
+      s = precondition(R, Z);
+      if (std::sqrt(s.v[1]) <= eta * r0) break;
+      const double beta = s.v[0] / rz;
+      rz = s.v[0];
+      exec.for_each(n3l, SQUEEZE_LAMBDA(const int k) { D[k] = Z[k] + beta * D[k]; });
     }
     return it;
   }
 
   // Phi(u + alpha w) and its derivative in alpha (u, w with ghosts)
-  void line_values(const std::vector<double> &u, const std::vector<double> &w, double alpha,
-                   double &phi, double &dphi)
+  void line_values(const double *u, const double *w, double alpha, double &phi, double &dphi)
   {
-    double s[2] = {0, 0};
-    for (const auto &qq : pairs) {
-      const double Vu = qq.vstar + approach(qq, u.data());
-      const double dV = approach(qq, w.data());
-      const double V = Vu + alpha * dV;
-      const double F = damper_force(qq.law, V);
-      s[0] += qq.weight * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
-      s[1] += qq.weight * (F + guard_force(qq, V)) * dV;
-    }
-    for (int k = 0; k < 3 * nlocal; k++) {
-      if (mdt[k] == 0.0) continue;
-      const double uk = u[k] + alpha * w[k];
-      s[0] += 0.5 * mdt[k] * uk * uk;
-      s[1] += mdt[k] * uk * w[k];
-    }
+    const ImplicitPair *P = pairs;
+    const double *m = mdt;
+    Sums<2> sp, sd;
+    exec.sum(
+        npairs,
+        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
+          const ImplicitPair &qq = P[k];
+          const double dV = pair_approach(qq, w);
+          const double V = qq.vstar + pair_approach(qq, u) + alpha * dV;
+          const double F = damper_force(qq.law, V);
+          acc.v[0] +=
+              qq.weight * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
+          acc.v[1] += qq.weight * (F + guard_force(qq, V)) * dV;
+        },
+        sp);
+    exec.sum(
+        3 * nlocal,
+        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
+          if (m[k] == 0.0) return;
+          const double uk = u[k] + alpha * w[k];
+          acc.v[0] += 0.5 * m[k] * uk * uk;
+          acc.v[1] += m[k] * uk * w[k];
+        },
+        sd);
+    double s[2] = {sp.v[0] + sd.v[0], sp.v[1] + sd.v[1]};
     comm.sum(s, 2);
     phi = s[0];
     dphi = s[1];
@@ -484,37 +588,40 @@ template <class Comm> class ImplicitSolver {
   // speed crosses zero for n < 1, and its steps are then short. Where the Newton step passed the
   // minimum, secant steps on dPhi/dalpha go back. The derivative, a sum without cancellation,
   // still decides where rounding hides Phi's decrease near the solution.
-  double line_search(const std::vector<double> &u)
+  double line_search(const double *u)
   {
     // the slope at 0 is grad Phi . p (g is the gradient at u); Phi(u) only where Armijo needs it
-    double d0 = 0.0;
-    for (int k = 0; k < 3 * nlocal; k++) d0 += g[k] * p[k];
-    comm.sum(&d0, 1);
+    const double *G = Exec::data(g), *Pv = Exec::data(p);
+    Sums<1> s0;
+    exec.sum(
+        3 * nlocal, SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += G[k] * Pv[k]; }, s0);
+    comm.sum(s0.v, 1);
+    const double d0 = s0.v[0];
     if (!(d0 < 0.0)) return 0.0;
     double alpha = 1.0, phi, dphi;
-    line_values(u, p, alpha, phi, dphi);
+    line_values(u, Pv, alpha, phi, dphi);
     if (dphi < 0.0) {
       double lo = alpha, dlo = dphi;
       for (int k = 0; k < 12 && dphi < 0.0; ++k) {
         lo = alpha;
         dlo = dphi;
         alpha *= 4.0;
-        line_values(u, p, alpha, phi, dphi);
+        line_values(u, Pv, alpha, phi, dphi);
       }
       if (dphi < 0.0) return alpha;
       const double next = lo + (alpha - lo) * dlo / (dlo - dphi);    // secant root in (lo, alpha)
-      line_values(u, p, next, phi, dphi);
+      line_values(u, Pv, next, phi, dphi);
       return dphi <= 0.0 ? next : lo;
     }
     double phi0, slope0;
-    line_values(u, p, 0.0, phi0, slope0);
+    line_values(u, Pv, 0.0, phi0, slope0);
     for (int k = 0; k < 60; ++k) {
       if (dphi <= 0.0 || phi <= phi0 + 1e-4 * alpha * d0) return alpha;
       double next = alpha * d0 / (d0 - dphi);    // root of the secant of dPhi on [0, alpha]
       if (!(next > 0.05 * alpha)) next = 0.05 * alpha;
       if (!(next < 0.95 * alpha)) next = 0.95 * alpha;
       alpha = next;
-      line_values(u, p, alpha, phi, dphi);
+      line_values(u, Pv, alpha, phi, dphi);
     }
     return 0.0;
   }

@@ -25,6 +25,7 @@
 #define SQUEEZE_PAIR_H
 
 #include "squeeze_core.h"
+#include "squeeze_implicit.h"
 
 namespace squeeze {
 
@@ -147,6 +148,47 @@ SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, d
   const double B = p.film_abs + p.film_rel * R;
   const double f = pair_film_integral<KIND>(p.form, (B / s0) * (B / R));
   return squeeze_force<PowKind::GENERAL>(p.prefactor, f, 1.0, 0.0, p.n, B, s0);
+}
+
+// Stable mode: the reduced mass that scales a pair's guard and Newton cap; a held atom (infinite
+// mass) leaves the free one's
+SQUEEZE_FUNCTION double implicit_reduced_mass(double mi, double mj, bool held_i, bool held_j)
+{
+  return held_i ? mj : (held_j ? mi : mi * mj / (mi + mj));
+}
+
+// Stable mode: the coupled step's pair at its frozen geometry, for both pair styles; del = x_i -
+// x_j at centre distance r, vstar_i/j the atoms' velocities that the other forces alone give.
+// The caller sets i, j, to_j and weight, which depend on its neighbour list. No cap of vreg
+// auto: the implicit step needs none, and the cap, which depends on dt, would bias the force; an
+// explicit vreg is kept.
+template <FormKind KIND>
+SQUEEZE_FUNCTION ImplicitPair implicit_pair(const PairParams &p, const double *del, double r,
+                                            double radi, double radj, const double *vstar_i,
+                                            const double *vstar_j, double mu, double dt)
+{
+  ImplicitPair q;
+  PairGeometry geo;
+  const double A = pair_damper_coefficient<KIND>(p, r, radi, radj, geo);
+  for (int d = 0; d < 3; d++) q.e[d] = del[d] * geo.rinv;
+  q.law = damper_law(A, p.n, p.vreg);
+  q.vstar = 0.0;
+  for (int d = 0; d < 3; d++) q.vstar -= (vstar_i[d] - vstar_j[d]) * q.e[d];
+  implicit_guard(q, geo.gap, geo.floor, mu, dt);
+  return q;
+}
+
+// Stable mode: the pair virial (xx yy zz xy xz yz) of the force `force` (> 0 repulsive) along
+// the pair's normal at separation del; the force on i is force * e
+SQUEEZE_FUNCTION void implicit_pair_virial(const ImplicitPair &q, const double *del, double *w6)
+{
+  const double f[3] = {q.force * q.e[0], q.force * q.e[1], q.force * q.e[2]};
+  w6[0] = del[0] * f[0];
+  w6[1] = del[1] * f[1];
+  w6[2] = del[2] * f[2];
+  w6[3] = del[0] * f[1];
+  w6[4] = del[0] * f[2];
+  w6[5] = del[1] * f[2];
 }
 
 }    // namespace squeeze

@@ -57,8 +57,10 @@ inline std::vector<double> implicit_forces(const Spheres &s, double dt,
       pairs.push_back(p);
     }
   SerialComm comm;
-  squeeze::ImplicitSolver<SerialComm> solver(pairs, N, N, mdt.data(), comm);
-  const auto stats = solver.solve(u, set);
+  squeeze::ImplicitWorkspace<squeeze::SerialExec> work;
+  squeeze::ImplicitSolver<squeeze::SerialExec, SerialComm> solver(
+      pairs.data(), static_cast<int>(pairs.size()), N, N, mdt.data(), comm, work);
+  const auto stats = solver.solve(u.data(), set);
   if (st) *st = stats;
   std::vector<double> f(3 * N, 0.0);
   for (const auto &p : pairs)

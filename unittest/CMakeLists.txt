@@ -61,12 +61,13 @@ add_test(NAME SqueezeMpiRanks
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.cmake)
 set_tests_properties(SqueezeMpiRanks PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
 
-# stable yes on 1, 2 and 4 ranks (issue 9): trajectories to the solver tolerance, tau_min equal
+# stable yes on 1, 2 and 4 ranks and with the kk style (issue 9): trajectories to the solver
+# tolerance, tau_min equal
 add_test(NAME SqueezeMpiStable
          COMMAND ${CMAKE_COMMAND} -DLMP=${SQUEEZE_LMP_EXE} -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                  -DDECK=${CMAKE_CURRENT_SOURCE_DIR}/in.mpi-stable -DWORK=${CMAKE_BINARY_DIR}/mpi-stable
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_stable.cmake)
-set_tests_properties(SqueezeMpiStable PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
+                 -DKOKKOS=${SQUEEZE_HAS_KOKKOS} -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_stable.cmake)
+set_tests_properties(SqueezeMpiStable PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV};OMP_PROC_BIND=false")
 
 # ---- squeeze/powerlaw/kk (issue 5): YAML cases with the kk suffix, suspension deck ------------
 if(SQUEEZE_HAS_KOKKOS)

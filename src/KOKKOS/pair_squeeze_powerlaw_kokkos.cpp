@@ -16,9 +16,11 @@
 #include "atom_masks.h"
 #include "comm.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
 #include "kokkos.h"
 #include "memory_kokkos.h"
+#include "modify.h"
 #include "neigh_list_kokkos.h"
 #include "neighbor.h"
 #include "squeeze_compat.h"
@@ -36,7 +38,7 @@ using squeeze::PowKind;
 
 template <class DeviceType>
 PairSqueezePowerlawKokkos<DeviceType>::PairSqueezePowerlawKokkos(LAMMPS *lmp) :
-    PairSqueezePowerlaw(lmp), neighflag(HALF), nlocal(0), nall(0)
+    PairSqueezePowerlaw(lmp), neighflag(HALF), nlocal(0), nall(0), n_ipairs(0)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -75,16 +77,21 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
         "available with Kokkos; use the CPU style (no -sf kk, or pair_style squeeze/powerlaw) "
         "for form exact, or a coefficient-file form (default: OCTAVE, relative error < 1e-12)");
 
-  if (stable)
-    error->all(
-        FLERR,
-        "pair_style squeeze/powerlaw/kk: stable yes is not available with Kokkos yet; use the CPU "
-        "style (pair_style squeeze/powerlaw, no -sf kk) for the stable mode");
-
   if (!atom->rmass_flag)
     error->all(FLERR, "pair_style squeeze/powerlaw/kk needs per-atom masses (atom_style sphere)");
 
   PairSqueezePowerlaw::init_style();
+
+  // stable mode: the internal fix (made by the CPU class) asks ModifyKokkos for no data, so that
+  // its post_force() does not mark every host array modified over this style's device forces;
+  // stable_step() syncs and marks what it reads and writes
+  if (stable) {
+    Fix *fix = modify->fix[modify->find_fix(stable_fix_id())];
+    fix->kokkosable = 1;
+    fix->execution_space = execution_space;
+    fix->datamask_read = EMPTY_MASK;
+    fix->datamask_modify = EMPTY_MASK;
+  }
 
   // the CPU class made a plain half list request; make it a Kokkos one, half or full
   neighflag = lmp->kokkos->neighflag;
@@ -206,8 +213,9 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
 
   // one dispatch per compute(): form x power x list flavour x newton x scatter x virial; the
   // specialised powers only for OCTAVE, the paper forms (comparisons) take the general pow
+  // (stable mode in dynamics: no force here; stable_step() adds the implicit ones)
   EV_FLOAT ev;
-  switch (form_kind()) {
+  if (!implicit_now()) switch (form_kind()) {
     case FormKind::OCTAVE:
       switch (pow_kind) {
         case PowKind::HALF:
@@ -272,6 +280,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
         break;
     }
     report_stiffness();
+    if (!diagnose_next) report_solver();
     diagnose_next = false;
   }
 }
@@ -324,6 +333,7 @@ template <class DeviceType> struct SqueezePairScan {
 template <class DeviceType, FormKind KIND>
 struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
   typedef double value_type;
+  int capping = 1;    // the law as the mode applies it: the stable mode has no vreg auto cap
   KOKKOS_INLINE_FUNCTION void init(double &tau) const { tau = INFINITY; }
   KOKKOS_INLINE_FUNCTION void join(SQUEEZE_KK_JOIN_ARGS(double, tau, other)) const
   {
@@ -339,7 +349,7 @@ struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
       if (!this->inside(i, jj, j, r, dvdx)) continue;
       const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
       squeeze::PairGeometry geo;
-      const double stop = squeeze::stop_rate_for(p, m[i], m[j], this->dt);
+      const double stop = capping ? squeeze::stop_rate_for(p, m[i], m[j], this->dt) : 0.0;
       double F = squeeze::pair_force<KIND>(p, r, this->radius[i], this->radius[j], dvdx, geo, stop);
       const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
       if (speed == 0.0) continue;
@@ -418,6 +428,7 @@ double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
 {
   SqueezeRelaxationTime<DeviceType, KIND> kernel;
   fill_scan(kernel);
+  kernel.capping = implicit_now() ? 0 : 1;
   double tau = INFINITY;
   Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tau);
   double all = tau;
@@ -521,6 +532,302 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.vflag_global = vflag_global;
   kernel.vflag_atom = vflag_atom;
 }
+/* ----------------------------------------------------------------------
+   stable mode on the device: PairSqueezePowerlaw::stable_step() with its arrays in DeviceType's
+   memory, the pairs built by a kernel (squeeze::implicit_pair, as the CPU class builds them) and
+   the solver's loops as kernels (squeeze::KokkosExec)
+------------------------------------------------------------------------- */
+
+namespace {
+// a view of n entries, reallocated only when n changes (at reneighbouring)
+template <class View> void fit(View &view, std::size_t n, const char *name)
+{
+  if (view.extent(0) != n)
+    view = View(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)), n);
+}
+
+// the solver's communication: device arrays through the pair style's ghost exchange, MPI sums
+template <class DeviceType> struct SqueezeKokkosComm {
+  PairSqueezePowerlawKokkos<DeviceType> *pair;
+  MPI_Comm world;
+  bool newton;
+  void forward(double *data, int width) { pair->comm_device_array(data, width, true); }
+  void reverse(double *data, int width)
+  {
+    if (newton) pair->comm_device_array(data, width, false);    // newton off: no ghost terms
+  }
+  void sum(double *data, int count)
+  {
+    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
+  }
+};
+}    // namespace
+
+// Where the memory is the host's (Serial, OpenMP), the mirror is the array itself and nothing is
+// copied; on a GPU the array goes through a host copy.
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::comm_device_array(double *data, int width,
+                                                              bool forward)
+{
+  const std::size_t n = static_cast<std::size_t>(width) * (atom->nlocal + atom->nghost);
+  Kokkos::View<double *, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> device(data, n);
+  auto host = Kokkos::create_mirror_view(device);
+  Kokkos::deep_copy(host, device);
+  // CommKokkos sends a device pair style's arrays through its pack_*_kokkos() functions, which
+  // this style does not have: the host path calls the CPU class's pack functions
+  const ExecutionSpace space = execution_space;
+  execution_space = Host;
+  comm_array(host.data(), width, forward);
+  execution_space = space;
+  Kokkos::deep_copy(device, host);
+}
+
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::stable_step(int vflag)
+{
+  if (!implicit_now()) return;
+  atomKK->sync(execution_space, X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | RMASS_MASK);
+  atomKK->sync(Host, MASK_MASK);
+  x = atomKK->k_x.view<DeviceType>();
+  v = atomKK->k_v.view<DeviceType>();
+  f = atomKK->k_f.view<DeviceType>();
+  radius = atomKK->k_radius.view<DeviceType>();
+  rmass = atomKK->k_rmass.view<DeviceType>();
+  type = atomKK->k_type.view<DeviceType>();
+  nlocal = atom->nlocal;
+  nall = nlocal + atom->nghost;
+  const double dt = update->dt;
+  using Range = Kokkos::RangePolicy<DeviceType>;
+
+  // held atoms (host: fix groups and masks) to the device
+  find_held_atoms();
+  fit(d_held, nlocal, "pair:squeeze:held");
+  {
+    auto mirror = Kokkos::create_mirror_view(d_held);
+    for (int i = 0; i < nlocal; i++) mirror(i) = held[i];
+    Kokkos::deep_copy(d_held, mirror);
+  }
+
+  // accelerations from everything but lubrication and held flags of the owned atoms, sent to the
+  // ghosts; an atom that nothing moves keeps its velocity
+  fit(d_accel, 4 * static_cast<std::size_t>(nall), "pair:squeeze:accel");
+  fit(d_vstar, 3 * static_cast<std::size_t>(nall), "pair:squeeze:vstar");
+  fit(d_usol, 3 * static_cast<std::size_t>(nall), "pair:squeeze:usol");
+  fit(d_mdt, 3 * static_cast<std::size_t>(nlocal), "pair:squeeze:mdt");
+  Kokkos::deep_copy(d_accel, 0.0);
+  Kokkos::deep_copy(d_usol, 0.0);
+  {
+    auto accel_ = d_accel;
+    auto held_ = d_held;
+    auto f_ = f;
+    auto m_ = rmass;
+    Kokkos::parallel_for(
+        Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
+          const bool still = held_(i) & 8;
+          for (int d = 0; d < 3; d++) accel_(4 * i + d) = still ? 0.0 : f_(i, d) / m_(i);
+          accel_(4 * i + 3) = (held_(i) & 7) == 7 ? 1.0 : 0.0;
+        });
+  }
+  comm_device_array(d_accel.data(), 4, true);
+  {
+    // v*, masses per degree of freedom (0: held), the guess v(n-1/2) - v*
+    auto accel_ = d_accel;
+    auto vstar_ = d_vstar;
+    auto mdt_ = d_mdt;
+    auto usol_ = d_usol;
+    auto held_ = d_held;
+    auto v_ = v;
+    auto m_ = rmass;
+    Kokkos::parallel_for(
+        Range(0, nall), KOKKOS_LAMBDA(const int i) {
+          for (int d = 0; d < 3; d++) vstar_(3 * i + d) = v_(i, d) + dt * accel_(4 * i + d);
+        });
+    Kokkos::parallel_for(
+        Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
+          for (int d = 0; d < 3; d++) {
+            const bool h = held_(i) & (1 << d);
+            mdt_(3 * i + d) = h ? 0.0 : m_(i) / dt;
+            usol_(3 * i + d) = h ? 0.0 : -dt * accel_(4 * i + d);
+          }
+        });
+  }
+  k_params.template sync<DeviceType>();
+  switch (form_kind()) {
+    case FormKind::OCTAVE:
+      build_implicit_pairs_kk<FormKind::OCTAVE>();
+      break;
+    case FormKind::A5:
+      build_implicit_pairs_kk<FormKind::A5>();
+      break;
+    case FormKind::A4:
+      build_implicit_pairs_kk<FormKind::A4>();
+      break;
+    case FormKind::B3:
+      build_implicit_pairs_kk<FormKind::B3>();
+      break;
+    case FormKind::EXACT:    // refused by init_style()
+      break;
+  }
+
+  SqueezeKokkosComm<DeviceType> kc{this, world, force->newton_pair != 0};
+  squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(
+      d_ipairs.data(), n_ipairs, nlocal, nall, d_mdt.data(), kc, d_iwork);
+  squeeze::ImplicitSettings set;
+  set.tol = stable_tol;
+  set.max_newton = stable_iter;
+  record_solve(solver.solve(d_usol.data(), set));
+  implicit_forces_kk(vflag);
+}
+
+// The pairs inside gapcut, in list order: a count per list entry, its prefix sum, then the pairs
+// (squeeze::implicit_pair). A full list holds a pair of owned atoms twice; the solve takes it
+// from its lower index.
+template <class DeviceType>
+template <FormKind KIND>
+void PairSqueezePowerlawKokkos<DeviceType>::build_implicit_pairs_kk()
+{
+  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
+  auto neighbors = k_list->d_neighbors;
+  auto ilist = k_list->d_ilist;
+  auto numneigh = k_list->d_numneigh;
+  const int inum = list->inum;
+  auto x_ = x;
+  auto radius_ = radius;
+  auto m_ = rmass;
+  auto type_ = type;
+  auto params = k_params.template view<DeviceType>();
+  auto vstar_ = d_vstar;
+  auto accel_ = d_accel;
+  const int nlocal_ = nlocal;
+  const bool full = neighflag == FULL;
+  const bool newton = force->newton_pair != 0;
+  const double dt = update->dt;
+  using Range = Kokkos::RangePolicy<DeviceType>;
+
+  fit(d_pair_count, inum, "pair:squeeze:pair_count");
+  auto count = d_pair_count;
+  Kokkos::parallel_for(
+      Range(0, inum), KOKKOS_LAMBDA(const int ii) {
+        const int i = ilist(ii);
+        int n = 0;
+        for (int jj = 0; jj < numneigh(i); jj++) {
+          const int j = neighbors(i, jj) & NEIGHMASK;
+          if (full && j < nlocal_ && j < i) continue;
+          double rsq = 0.0;
+          for (int d = 0; d < 3; d++) rsq += (x_(i, d) - x_(j, d)) * (x_(i, d) - x_(j, d));
+          const double reach = radius_(i) + radius_(j) + params(type_(i), type_(j)).gapcut;
+          if (rsq <= reach * reach) n++;
+        }
+        count(ii) = n;
+      });
+  int total = 0;
+  Kokkos::parallel_scan(
+      Range(0, inum),
+      KOKKOS_LAMBDA(const int ii, int &offset, const bool final) {
+        const int c = count(ii);
+        if (final) count(ii) = offset;
+        offset += c;
+      },
+      total);
+  n_ipairs = total;
+  if (d_ipairs.extent(0) < static_cast<std::size_t>(total))
+    d_ipairs = Kokkos::View<squeeze::ImplicitPair *, DeviceType>("pair:squeeze:ipairs",
+                                                                 total + total / 8 + 16);
+  auto pairs = d_ipairs;
+  Kokkos::parallel_for(
+      Range(0, inum), KOKKOS_LAMBDA(const int ii) {
+        const int i = ilist(ii);
+        int k = count(ii);
+        for (int jj = 0; jj < numneigh(i); jj++) {
+          const int j = neighbors(i, jj) & NEIGHMASK;
+          if (full && j < nlocal_ && j < i) continue;
+          double del[3], rsq = 0.0;
+          for (int d = 0; d < 3; d++) {
+            del[d] = x_(i, d) - x_(j, d);
+            rsq += del[d] * del[d];
+          }
+          const squeeze::PairParams &p = params(type_(i), type_(j));
+          const double reach = radius_(i) + radius_(j) + p.gapcut;
+          if (rsq > reach * reach) continue;
+          // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
+          const double mu = squeeze::implicit_reduced_mass(m_(i), m_(j), accel_(4 * i + 3) != 0.0,
+                                                           accel_(4 * j + 3) != 0.0);
+          squeeze::ImplicitPair q = squeeze::implicit_pair<KIND>(
+              p, del, sqrt(rsq), radius_(i), radius_(j), &vstar_(3 * i), &vstar_(3 * j), mu, dt);
+          q.i = i;
+          q.j = j;
+          q.to_j = (newton || j < nlocal_) ? 1 : 0;
+          q.weight = q.to_j ? 1.0 : 0.5;
+          pairs(k++) = q;
+        }
+      });
+}
+
+// The implicit pair forces into f (held components keep what their fix set) and the virial of
+// the integrator's request (global and per atom), as the CPU class's stable_step() adds them
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::implicit_forces_kk(int vflag)
+{
+  Pair *top = force->pair;
+  const bool vglobal = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
+  const bool vatom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
+  const bool cvatom = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
+  const bool per_atom = vatom || cvatom;
+  fit(d_fimpl, 3 * static_cast<std::size_t>(nall), "pair:squeeze:fimpl");
+  Kokkos::deep_copy(d_fimpl, 0.0);
+  if (per_atom) {
+    fit(d_vimpl, 6 * static_cast<std::size_t>(nall), "pair:squeeze:vimpl");
+    Kokkos::deep_copy(d_vimpl, 0.0);
+  }
+  auto fimpl = d_fimpl;
+  auto vimpl = d_vimpl;
+  auto pairs = d_ipairs;
+  auto x_ = x;
+  squeeze::Sums<6> vir;
+  Kokkos::parallel_reduce(
+      Kokkos::RangePolicy<DeviceType>(0, n_ipairs),
+      KOKKOS_LAMBDA(const int k, squeeze::Sums<6> &acc) {
+        const squeeze::ImplicitPair &q = pairs(k);
+        for (int d = 0; d < 3; d++) {
+          const double fc = q.force * q.e[d];
+          Kokkos::atomic_add(&fimpl(3 * q.i + d), fc);
+          if (q.to_j) Kokkos::atomic_add(&fimpl(3 * q.j + d), -fc);
+        }
+        double del[3], w6[6];
+        for (int d = 0; d < 3; d++) del[d] = x_(q.i, d) - x_(q.j, d);
+        squeeze::implicit_pair_virial(q, del, w6);
+        for (int c = 0; c < 6; c++) acc.v[c] += q.weight * w6[c];
+        if (per_atom)
+          for (int c = 0; c < 6; c++) {
+            Kokkos::atomic_add(&vimpl(6 * q.i + c), 0.5 * w6[c]);
+            if (q.to_j) Kokkos::atomic_add(&vimpl(6 * q.j + c), 0.5 * w6[c]);
+          }
+      },
+      vir);
+  if (force->newton_pair) comm_device_array(d_fimpl.data(), 3, false);
+  auto f_ = f;
+  auto held_ = d_held;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, nlocal), KOKKOS_LAMBDA(const int i) {
+        for (int d = 0; d < 3; d++)
+          if (!(held_(i) & (1 << d)) || (held_(i) & 8)) f_(i, d) += fimpl(3 * i + d);
+      });
+  atomKK->modified(execution_space, F_MASK);
+  if (vglobal)
+    for (int c = 0; c < 6; c++) top->virial[c] += vir.v[c];
+  if (per_atom) {
+    // the host arrays compute stress/atom reads (the kk compute() synced its own to them)
+    auto h = Kokkos::create_mirror_view(d_vimpl);
+    Kokkos::deep_copy(h, d_vimpl);
+    for (int i = 0; i < nall; i++) {
+      if (vatom)
+        for (int c = 0; c < 6; c++) top->vatom[i][c] += h(6 * i + c);
+      if (cvatom)
+        for (int c = 0; c < 9; c++) top->cvatom[i][c] += h(6 * i + (c < 6 ? c : c - 3));
+    }
+    if (top == this && vatom) k_vatom.template modify<LMPHostType>();
+  }
+}
+
 template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::memory_usage()
 {
   double bytes = PairSqueezePowerlaw::memory_usage();

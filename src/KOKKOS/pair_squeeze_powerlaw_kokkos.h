@@ -31,6 +31,7 @@ PairStyle(squeeze/powerlaw/kk/host,PairSqueezePowerlawKokkos<LMPHostType>);
 #include "pair_kokkos.h"
 
 #include "pair_squeeze_powerlaw.h"
+#include "squeeze_implicit_kokkos.h"
 
 #include <Kokkos_ScatterView.hpp>
 
@@ -225,6 +226,23 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   template <class Scan> void fill_scan(Scan &scan);    // the diagnostics' pair scans
 
   friend void pair_virial_fdotr_compute<PairSqueezePowerlawKokkos>(PairSqueezePowerlawKokkos *);
+
+  // stable mode: the CPU class's coupled implicit step (squeeze_implicit.h) with its loops as
+  // kernels (squeeze::KokkosExec); the per-atom arrays live on the device
+  using Exec = squeeze::KokkosExec<DeviceType>;
+  Kokkos::View<double *, DeviceType> d_accel, d_vstar, d_mdt, d_usol, d_fimpl, d_vimpl;
+  Kokkos::View<int *, DeviceType> d_held, d_pair_count;
+  Kokkos::View<squeeze::ImplicitPair *, DeviceType> d_ipairs;
+  int n_ipairs;
+  squeeze::ImplicitWorkspace<Exec> d_iwork;
+
+ public:
+  // public: CUDA's device lambdas may not sit in protected member functions
+  void stable_step(int vflag) override;
+  template <squeeze::FormKind KIND> void build_implicit_pairs_kk();
+  void implicit_forces_kk(int vflag);
+  // a per-atom array in DeviceType's memory through the CPU class's ghost communication
+  void comm_device_array(double *data, int width, bool forward);
 };
 
 }    // namespace LAMMPS_NS
