@@ -522,74 +522,122 @@ TEST(NBodyStableEnergy, LubricationNeverRaisesTheKineticEnergy)
   }
 }
 
+namespace {
+// the CPU style, and squeeze/powerlaw/kk where LAMMPS has KOKKOS
+std::vector<bool> styles_to_test()
+{
+  std::vector<bool> kokkos = {false};
+  if (LAMMPS_NS::Info::has_package("KOKKOS")) kokkos.push_back(true);
+  return kokkos;
+}
+}    // namespace
+
 TEST(NBodyStableHeld, FrozenFloorStaysPut)
 {
   // a floor of 9 spheres with a sphere pushed onto each (no contact model: lubrication only, so
   // the run stops before the gaps reach the floor), at 5 tau per step: the floor does
   // not move, whether it is outside every integrator, or integrated and held by fix setforce
-  // 0 0 0 or fix freeze
-  for (int way = 0; way < 3; way++) {
-    squeeze_test::Spheres s;
-    s.K = 1.0;
-    s.n = 1.0;
-    s.form = octave_form(1.0);
-    s.gapcut = 0.3;
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) s.add(1.2 * i, 1.2 * j, 0.0, 1.0, 1.0);
-    for (int i = 0; i < 3; i++)
-      for (int j = 0; j < 3; j++) {
-        s.add(1.2 * i + 0.01, 1.2 * j, 1.1, 1.0, 1.0);
-        s.load[3 * (s.count() - 1) + 2] = -1.0;
-      }
-    std::vector<std::string> extra;
-    if (way == 0)
-      for (int k = 0; k < 9; k++) s.held[k] = 1;    // outside fix nve
-    else
-      extra = {"group floor id 1:9",
-               way == 1 ? "fix hold floor setforce 0.0 0.0 0.0" : "fix hold floor freeze"};
-    const auto pairs = s.close_pairs(0.2);
-    const double tau = tau_of(quasi_static(s));
-    const auto got = squeeze_test::run_nbody(s, 5 * tau, 10, 2, pairs, "stable yes", false, extra);
-    ASSERT_FALSE(got.failed) << got.what;
-    for (int k = 0; k < 27; k++)
-      EXPECT_EQ(got.x[k], s.x[k]) << "way " << way << " floor coordinate " << k;
-    for (int k = 9; k < 18; k++)
-      EXPECT_LT(got.x[3 * k + 2], s.x[3 * k + 2]) << "way " << way;    // pushed down
-    EXPECT_GT(got.min_gap, 0.0);
-  }
+  // 0 0 0 or fix freeze; with the CPU and the kk style
+  for (bool kokkos : styles_to_test())
+    for (int way = 0; way < 3; way++) {
+      squeeze_test::Spheres s;
+      s.K = 1.0;
+      s.n = 1.0;
+      s.form = octave_form(1.0);
+      s.gapcut = 0.3;
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) s.add(1.2 * i, 1.2 * j, 0.0, 1.0, 1.0);
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+          s.add(1.2 * i + 0.01, 1.2 * j, 1.1, 1.0, 1.0);
+          s.load[3 * (s.count() - 1) + 2] = -1.0;
+        }
+      std::vector<std::string> extra;
+      if (way == 0)
+        for (int k = 0; k < 9; k++) s.held[k] = 1;    // outside fix nve
+      else
+        extra = {"group floor id 1:9",
+                 way == 1 ? "fix hold floor setforce 0.0 0.0 0.0" : "fix hold floor freeze"};
+      const auto pairs = s.close_pairs(0.2);
+      const double tau = tau_of(quasi_static(s));
+      const auto got = squeeze_test::run_nbody(s, 5 * tau, 10, 2, pairs, "stable yes", false,
+                                               extra, nullptr, kokkos);
+      ASSERT_FALSE(got.failed) << got.what;
+      for (int k = 0; k < 27; k++)
+        EXPECT_EQ(got.x[k], s.x[k]) << "way " << way << " kk " << kokkos << " coordinate " << k;
+      for (int k = 9; k < 18; k++)
+        EXPECT_LT(got.x[3 * k + 2], s.x[3 * k + 2]) << "way " << way << " kk " << kokkos;
+      EXPECT_GT(got.min_gap, 0.0);
+    }
 }
 
 TEST(NBodyStableVirial, SteadyLoadVirialIsTheCarriedLoad)
 {
   // a chain of 3 pushed together by unit loads on its ends, on its quasi-static state: each pair
   // carries the load, so the pair virial W_xx = sum over pairs of r F = (r_12 + r_23) * 1, and
-  // compute stress/atom sums to -W_xx; the same with the plain mode at a resolved step
-  for (double n : {0.5, 1.0, 1.5}) {
-    // K = 100: stiff enough that the spheres' inertia (the deceleration as the gaps close) is
-    // below 1e-4 of the load (at K = 1 it is 2%)
-    auto s = squeeze_test::make_chain(3, 0.1, 100.0, n, 0.0, 1);
-    s.form = octave_form(n);
-    s = quasi_static(s);
-    const double tau = tau_of(s);
-    for (const std::string mode : {"stable yes", ""}) {
-      const double dt = mode.empty() ? 0.05 * tau : 10 * tau;
-      const long steps = mode.empty() ? 200 : 1;
-      std::vector<double> w(2, 0.0);
-      const auto got = squeeze_test::run_nbody(
-          s, dt, steps, 1, {0, 1, 1, 2}, mode, false,
-          {"compute pr all pressure NULL virial", "compute sa all stress/atom NULL pair",
-           "compute ssum all reduce sum c_sa[1]", "thermo_style custom step c_pr c_ssum"},
-          &w);
-      ASSERT_FALSE(got.failed) << got.what;
-      const double r12 = got.x[3] - got.x[0], r23 = got.x[6] - got.x[3];
-      const double want = r12 + r23;
-      std::printf("virial n = %.1f %-10s: W_xx = %.8f, carried loads sum r F = %.8f, -sum "
-                  "stress/atom = %.8f\n",
-                  n, mode.empty() ? "plain" : "stable", w[0], want, -w[1]);
-      EXPECT_NEAR(w[0], want, 5e-4 * want) << mode;
-      EXPECT_NEAR(-w[1], w[0], 1e-10 * want) << mode;
+  // compute stress/atom sums to -W_xx; the same with the plain mode at a resolved step, and
+  // with the kk style
+  for (bool kokkos : styles_to_test())
+    for (double n : {0.5, 1.0, 1.5}) {
+      // K = 100: stiff enough that the spheres' inertia (the deceleration as the gaps close) is
+      // below 1e-4 of the load (at K = 1 it is 2%)
+      auto s = squeeze_test::make_chain(3, 0.1, 100.0, n, 0.0, 1);
+      s.form = octave_form(n);
+      s = quasi_static(s);
+      const double tau = tau_of(s);
+      for (const std::string mode : {"stable yes", ""}) {
+        const double dt = mode.empty() ? 0.05 * tau : 10 * tau;
+        const long steps = mode.empty() ? 200 : 1;
+        std::vector<double> w(2, 0.0);
+        const auto got = squeeze_test::run_nbody(
+            s, dt, steps, 1, {0, 1, 1, 2}, mode, false,
+            {"compute pr all pressure NULL virial", "compute sa all stress/atom NULL pair",
+             "compute ssum all reduce sum c_sa[1]", "thermo_style custom step c_pr c_ssum"},
+            &w, kokkos);
+        ASSERT_FALSE(got.failed) << got.what;
+        const double r12 = got.x[3] - got.x[0], r23 = got.x[6] - got.x[3];
+        const double want = r12 + r23;
+        std::printf("virial n = %.1f %-6s %-4s: W_xx = %.8f, carried loads sum r F = %.8f, -sum "
+                    "stress/atom = %.8f\n",
+                    n, mode.empty() ? "plain" : "stable", kokkos ? "kk" : "cpu", w[0], want,
+                    -w[1]);
+        EXPECT_NEAR(w[0], want, 5e-4 * want) << mode << " kk " << kokkos;
+        EXPECT_NEAR(-w[1], w[0], 1e-10 * want) << mode << " kk " << kokkos;
+      }
     }
-  }
+}
+
+TEST(NBodyStableKokkos, SameGapsAsTheCpuStyle)
+{
+  // chain 7 and the 19-sphere cluster under random loads, from their quasi-static state with
+  // random velocities added, stable yes at dt = 100 tau (K = 100): squeeze/powerlaw/kk gives the
+  // CPU style's trajectories to the solver tolerance (1e-12), for n = 0.5, 1, 1.5
+  if (!LAMMPS_NS::Info::has_package("KOKKOS")) GTEST_SKIP() << "LAMMPS without KOKKOS";
+  for (int shape : {1, 2})
+    for (double n : {0.5, 1.0, 1.5}) {
+      auto s = quasi_static(make_shape(shape, 100.0, n));
+      std::mt19937 rng(31 + shape);
+      std::uniform_real_distribution<double> U(-1, 1);
+      for (auto &v : s.v) v += 1e-2 * U(rng);
+      const auto pairs = s.close_pairs(0.2);
+      const double dt = 100 * tau_of(s);
+      const char *args = "stable yes stable_tol 1e-12";
+      const auto cpu = squeeze_test::run_nbody(s, dt, 10, 3, pairs, args);
+      const auto kk = squeeze_test::run_nbody(s, dt, 10, 3, pairs, args, false, {}, nullptr, true);
+      ASSERT_FALSE(cpu.failed) << cpu.what;
+      ASSERT_FALSE(kk.failed) << kk.what;
+      double diff = 0.0, moved = 0.0;
+      for (std::size_t c = 0; c < cpu.gaps.size(); c++)
+        for (std::size_t k = 0; k < cpu.gaps[c].size(); k++) {
+          diff = std::fmax(diff, std::fabs(kk.gaps[c][k] - cpu.gaps[c][k]));
+          moved = std::fmax(moved, std::fabs(cpu.gaps[c][k] - s.gaps(pairs)[k]));
+        }
+      std::printf("kk vs cpu, %s n = %.1f dt = 100 tau: largest gap difference %.2e (gaps moved "
+                  "by up to %.2e)\n",
+                  shape == 1 ? "chain 7" : "cluster 19", n, diff, moved);
+      EXPECT_GT(moved, 1e-5);    // the comparison is of a motion, 1e4 x the tolerance
+      EXPECT_LE(diff, 1e-9) << "shape " << shape << " n " << n;
+    }
 }
 
 int main(int argc, char **argv)
