@@ -205,14 +205,18 @@ template <int K> struct Sums {
 #endif
 };
 
-// The solver's loops: every pass over the pairs or the degrees of freedom is one for_each or one
-// sum of a lambda, and a pair adds into a per-atom array through add(). These run them in
-// order on the host (the CPU style, the core tests); the Kokkos style supplies the same members
-// as parallel kernels with atomic adds and device vectors (KOKKOS/squeeze_implicit_kokkos.h).
+// The solver's loops: every pass over the pairs, the atoms or the degrees of freedom is one
+// for_each, sum or scan of a lambda. These run them in order on the host (the CPU style, the core
+// tests); the Kokkos style supplies the same members as parallel kernels on device vectors
+// (KOKKOS/squeeze_implicit_kokkos.h). No pass adds into another index's entry except through
+// fetch_add, once per solve (the incidence lists): per-atom sums are gathers, free of atomics.
 struct SerialExec {
   using Vec = std::vector<double>;
+  using IVec = std::vector<int>;
   static double *data(Vec &v) { return v.data(); }
+  static int *data(IVec &v) { return v.data(); }
   static void assign(Vec &v, std::size_t n, double value) { v.assign(n, value); }
+  static void assign(IVec &v, std::size_t n, int value) { v.assign(n, value); }
   template <class F> void for_each(int n, const F &f) const
   {
     for (int k = 0; k < n; k++) f(k);
@@ -221,7 +225,19 @@ struct SerialExec {
   {
     for (int k = 0; k < n; k++) f(k, s);
   }
-  static void add(double &a, double value) { a += value; }
+  // exclusive prefix sum: f(k, partial, final) adds entry k to partial; returns the total
+  template <class F> int scan(int n, const F &f) const
+  {
+    int partial = 0;
+    for (int k = 0; k < n; k++) f(k, partial, true);
+    return partial;
+  }
+  static int fetch_add(int &a, int value)
+  {
+    const int old = a;
+    a += value;
+    return old;
+  }
 };
 
 #if defined(KOKKOS_LAMBDA)
@@ -243,19 +259,22 @@ struct SerialExec {
    the members are public: CUDA's device lambdas may not sit in private member functions. */
 // The solver's work vectors, kept by a caller that solves every step (no allocation per solve)
 template <class Exec> struct ImplicitWorkspace {
-  typename Exec::Vec g, p, r, z, d, q, zero, block;
+  typename Exec::Vec g, p, r, z, d, q, zero, block, pair_value;
+  typename Exec::IVec first, incidence, cursor;
 };
 
 template <class Exec, class Comm> class ImplicitSolver {
  public:
   using Vec = typename Exec::Vec;
+  using IVec = typename Exec::IVec;
 
   ImplicitSolver(ImplicitPair *pairs_, int npairs_, int nlocal_, int nall_, const double *mdt_,
                  Comm &comm_, ImplicitWorkspace<Exec> &work, const Exec &exec_ = Exec()) :
       pairs(pairs_),
       npairs(npairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_), exec(exec_),
       g(work.g), p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), zero(work.zero),
-      block(work.block)
+      block(work.block), pair_value(work.pair_value), first(work.first), incidence(work.incidence),
+      cursor(work.cursor)
   {
   }
 
@@ -263,8 +282,10 @@ template <class Exec, class Comm> class ImplicitSolver {
   {
     ImplicitStats st;
     const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+    build_incidence();
     Exec::assign(g, n3, 0.0);
     Exec::assign(p, n3, 0.0);
+    Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
     const double *m = mdt;
     exec.for_each(3 * nlocal, SQUEEZE_LAMBDA(const int k) {
       if (m[k] == 0.0) u[k] = 0.0;
@@ -342,6 +363,50 @@ template <class Exec, class Comm> class ImplicitSolver {
   Comm &comm;
   Exec exec;
   Vec &g, &p, &r, &z, &d, &q, &zero, &block;    // gradient, Newton step, CG vectors, blocks
+  Vec &pair_value;                               // per pair: its term of a product
+  // per atom (owned and ghost): its pairs, incidence[first[a] .. first[a + 1]), as 2 k where it
+  // is pair k's i and 2 k + 1 where it is its j and the pair adds to j (to_j), in pair order
+  IVec &first, &incidence, &cursor;
+
+  void build_incidence()
+  {
+    Exec::assign(first, static_cast<std::size_t>(nall) + 1, 0);
+    Exec::assign(incidence, 2 * static_cast<std::size_t>(npairs), 0);
+    int *F = Exec::data(first), *I = Exec::data(incidence);
+    const ImplicitPair *P = pairs;
+    const int n = nall;
+    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+      Exec::fetch_add(F[P[k].i], 1);
+      if (P[k].to_j) Exec::fetch_add(F[P[k].j], 1);
+    });
+    exec.scan(n, SQUEEZE_LAMBDA(const int a, int &partial, const bool final) {
+      const int count = F[a];
+      if (final) {
+        F[a] = partial;
+        if (a == n - 1) F[n] = partial + count;
+      }
+      partial += count;
+    });
+    // fill (C: entries so far per atom), then sort each list
+    Exec::assign(cursor, static_cast<std::size_t>(nall), 0);
+    int *C = Exec::data(cursor);
+    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+      I[F[P[k].i] + Exec::fetch_add(C[P[k].i], 1)] = 2 * k;
+      if (P[k].to_j) I[F[P[k].j] + Exec::fetch_add(C[P[k].j], 1)] = 2 * k + 1;
+    });
+    exec.for_each(n, SQUEEZE_LAMBDA(const int a) {
+      // insertion sort: the gathers add in pair order, whatever order the fill ran in
+      for (int x = F[a] + 1; x < F[a + 1]; x++) {
+        const int e = I[x];
+        int y = x - 1;
+        while (y >= F[a] && I[y] > e) {
+          I[y + 1] = I[y];
+          --y;
+        }
+        I[y + 1] = e;
+      }
+    });
+  }
   double speed_floor = 0.0;      // n < 1: the Newton matrix takes dF/dV at no lower speed (times
   double last_residual = 1.0;    // the relative residual of the last iterate)
 
@@ -349,7 +414,6 @@ template <class Exec, class Comm> class ImplicitSolver {
   // residual |g| / (|m u / dt| + |sum of pair forces|) over the free degrees of freedom
   double gradient(const double *u)
   {
-    Exec::assign(g, 3 * static_cast<std::size_t>(nall), 0.0);
     double *G = Exec::data(g);
     ImplicitPair *P = pairs;
     // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
@@ -379,10 +443,17 @@ template <class Exec, class Comm> class ImplicitSolver {
       if (!(slope <= q.k_cap)) slope = q.k_cap;
       if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) slope += q.rho;
       q.slope = slope;
-      for (int c = 0; c < 3; c++) {
-        Exec::add(G[3 * q.i + c], -q.force * q.e[c]);
-        if (q.to_j) Exec::add(G[3 * q.j + c], q.force * q.e[c]);
+    });
+    // -sum of the pair forces on each atom (+e on i, -e on j)
+    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) {
+      double sum[3] = {0.0, 0.0, 0.0};
+      for (int x = F[a]; x < F[a + 1]; x++) {
+        const ImplicitPair &q = P[I[x] >> 1];
+        const double w = (I[x] & 1) ? q.force : -q.force;
+        for (int c = 0; c < 3; c++) sum[c] += w * q.e[c];
       }
+      for (int c = 0; c < 3; c++) G[3 * a + c] = sum[c];
     });
     comm.reverse(G, 3);
     const double *m = mdt;
@@ -411,14 +482,19 @@ template <class Exec, class Comm> class ImplicitSolver {
   {
     const ImplicitPair *P = pairs;
     const double *m = mdt;
-    exec.for_each(3 * nall, SQUEEZE_LAMBDA(const int k) { out[k] = 0.0; });
+    double *S = Exec::data(pair_value);
     exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
-      const ImplicitPair &q = P[k];
-      const double s = -q.slope * pair_approach(q, w);    // slope * (w_i - w_j) . e
-      for (int c = 0; c < 3; c++) {
-        Exec::add(out[3 * q.i + c], s * q.e[c]);
-        if (q.to_j) Exec::add(out[3 * q.j + c], -s * q.e[c]);
+      S[k] = -P[k].slope * pair_approach(P[k], w);    // slope * (w_i - w_j) . e
+    });
+    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) {
+      double sum[3] = {0.0, 0.0, 0.0};
+      for (int x = F[a]; x < F[a + 1]; x++) {
+        const int k = I[x] >> 1;
+        const double v = (I[x] & 1) ? -S[k] : S[k];
+        for (int c = 0; c < 3; c++) sum[c] += v * P[k].e[c];
       }
+      for (int c = 0; c < 3; c++) out[3 * a + c] = sum[c];
     });
     comm.reverse(out, 3);
     exec.for_each(3 * nlocal, SQUEEZE_LAMBDA(const int k) {
@@ -432,15 +508,17 @@ template <class Exec, class Comm> class ImplicitSolver {
     Exec::assign(block, 6 * static_cast<std::size_t>(nall), 0.0);
     double *Bl = Exec::data(block);
     const ImplicitPair *P = pairs;
-    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
-      const ImplicitPair &q = P[k];
-      const double *e = q.e;
-      const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
-                           e[0] * e[1], e[0] * e[2], e[1] * e[2]};
-      for (int c = 0; c < 6; c++) {
-        Exec::add(Bl[6 * q.i + c], q.slope * b[c]);
-        if (q.to_j) Exec::add(Bl[6 * q.j + c], q.slope * b[c]);
+    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) {
+      double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+      for (int x = F[a]; x < F[a + 1]; x++) {
+        const ImplicitPair &q = P[I[x] >> 1];
+        const double *e = q.e;
+        const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
+                             e[0] * e[1], e[0] * e[2], e[1] * e[2]};
+        for (int c = 0; c < 6; c++) sum[c] += q.slope * b[c];
       }
+      for (int c = 0; c < 6; c++) Bl[6 * a + c] = sum[c];
     });
     comm.reverse(Bl, 6);
     const double *m = mdt;

@@ -4,9 +4,10 @@
    SPDX-License-Identifier: GPL-2.0-or-later
 
    squeeze::ImplicitSolver runs every pass over the pairs and the degrees of freedom through an
-   Exec. This one makes each pass a parallel_for or parallel_reduce in DeviceType's execution
-   space, on vectors in its memory space, and the pairs' adds into per-atom arrays atomic (two
-   pairs of one atom may run at once). The solver, and with it the algorithm, is the CPU style's.
+   Exec. This one makes each pass a parallel_for, parallel_reduce or parallel_scan in DeviceType's
+   execution space, on vectors in its memory space; the only atomics are the counts of the
+   per-atom incidence lists, once per solve (the sums over an atom's pairs are gathers). The
+   solver, and with it the algorithm, is the CPU style's.
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_IMPLICIT_KOKKOS_H
@@ -17,21 +18,24 @@
 #include "squeeze_implicit.h"
 
 #include <cstddef>
+#include <string>
 
 namespace squeeze {
 
 template <class DeviceType> struct KokkosExec {
   using Space = typename DeviceType::execution_space;
-  struct Vec {
-    Kokkos::View<double *, DeviceType> view;
+  template <class T> struct Vector {
+    Kokkos::View<T *, DeviceType> view;
   };
-  static double *data(Vec &v) { return v.view.data(); }
+  using Vec = Vector<double>;
+  using IVec = Vector<int>;
+  template <class T> static T *data(Vector<T> &v) { return v.view.data(); }
   // n values set to `value`; reallocated only when the size changes (at reneighbouring)
-  static void assign(Vec &v, std::size_t n, double value)
+  template <class T> static void assign(Vector<T> &v, std::size_t n, T value)
   {
     if (v.view.extent(0) != n)
-      v.view = Kokkos::View<double *, DeviceType>(
-          Kokkos::view_alloc(Kokkos::WithoutInitializing, "squeeze:solver"), n);
+      v.view = Kokkos::View<T *, DeviceType>(
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("squeeze:solver")), n);
     Kokkos::deep_copy(v.view, value);
   }
   template <class F> void for_each(int n, const F &f) const
@@ -42,7 +46,16 @@ template <class DeviceType> struct KokkosExec {
   {
     Kokkos::parallel_reduce(Kokkos::RangePolicy<Space>(0, n), f, s);
   }
-  KOKKOS_INLINE_FUNCTION static void add(double &a, double value) { Kokkos::atomic_add(&a, value); }
+  template <class F> int scan(int n, const F &f) const
+  {
+    int total = 0;
+    Kokkos::parallel_scan(Kokkos::RangePolicy<Space>(0, n), f, total);
+    return total;
+  }
+  KOKKOS_INLINE_FUNCTION static int fetch_add(int &a, int value)
+  {
+    return Kokkos::atomic_fetch_add(&a, value);
+  }
 };
 
 }    // namespace squeeze
