@@ -61,7 +61,7 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
     maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
-    stable_tol(1e-10), stable_iter(50), integrate_groups(0), move_groups(0), stat_solves(0),
+    stable_tol(1e-10), stable_iter(50), vreg_auto_any(false), integrate_groups(0), move_groups(0), stat_solves(0),
     stat_newton(0), stat_cg(0), stat_unconverged(0), stat_guard(0), stat_newton_max(0),
     warned_unconverged(0), stat_residual_max(0.0), comm_ptr(nullptr), comm_width(0),
     check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
@@ -135,6 +135,7 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   if (neighbor->ago == 0) check_radii_against_cutoff();
 
   const bool newton = force->newton_pair != 0;
+  if (vreg_auto_any && !implicit_now()) count_partners();
   // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
   // x virial/energy tally x newton. Stable mode in dynamics: no force here; fix SQUEEZE_STABLE
   // adds the implicit ones (stable_step) once every other force is known.
@@ -264,7 +265,8 @@ void PairSqueezePowerlaw::eval()
 
       const double dvdx =
           (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
-      const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, mass_of(i), mass_of(j), dt) : 0.0;
+      const double stop =
+          p.vreg_auto ? squeeze::stop_rate_for(p, mass_share(i), mass_share(j), dt) : 0.0;
       const double fpair =
           squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx, stop);
       const double fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
@@ -296,6 +298,36 @@ bool PairSqueezePowerlaw::implicit_now() const
 double PairSqueezePowerlaw::mass_of(int i) const
 {
   return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
+}
+
+// z per atom: its vreg-auto pairs inside gapcut, counted where the pair is listed, summed on the
+// owner (newton on) and sent to the ghosts
+void PairSqueezePowerlaw::count_partners()
+{
+  const double *const *const x = atom->x;
+  const double *const radius = atom->radius;
+  const int *const type = atom->type;
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  const int stride = atom_ntypes + 1;
+  const bool newton = force->newton_pair != 0;
+  partners.assign(nall, 0.0);
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *const jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
+      if (!p.vreg_auto) continue;
+      double rsq = 0.0;
+      for (int d = 0; d < 3; d++) rsq += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
+      const double reach = radius[i] + radius[j] + p.gapcut;
+      if (rsq > reach * reach) continue;
+      partners[i] += 1.0;
+      if (newton || j < nlocal) partners[j] += 1.0;
+    }
+  }
+  if (newton) comm_array(partners.data(), 1, false);
+  comm_array(partners.data(), 1, true);
 }
 
 namespace {
@@ -602,7 +634,8 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
       if (rsq > reach * reach) continue;
       squeeze::PairGeometry geo;
       const double mi = mass_of(i), mj = mass_of(j);
-      const double stop = capping ? squeeze::stop_rate_for(p, mi, mj, update->dt) : 0.0;
+      const double stop =
+          capping ? squeeze::stop_rate_for(p, mass_share(i), mass_share(j), update->dt) : 0.0;
       const double F = std::fabs(
           squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo, stop));
       const double speed = std::fabs(geo.vn);
@@ -1228,6 +1261,10 @@ double PairSqueezePowerlaw::init_one(int i, int j)
     for (int b = a; b <= atom_ntypes; b++)
       if (setflag[a][b] && squeeze::pow_kind_for(nflow[a][b]) != pow_kind)
         pow_kind = squeeze::PowKind::GENERAL;
+  vreg_auto_any = false;
+  for (int a = 1; a <= atom_ntypes; a++)
+    for (int b = a; b <= atom_ntypes; b++)
+      if (setflag[a][b] && params[a * (atom_ntypes + 1) + b].vreg_auto) vreg_auto_any = true;
 
   K[j][i] = K[i][j];
   nflow[j][i] = nflow[i][j];
@@ -1260,7 +1297,8 @@ double PairSqueezePowerlaw::single(int i, int j, int itype, int jtype, double rs
   double dvdx = 0.0;
   for (int d = 0; d < 3; d++) dvdx += (v[i][d] - v[j][d]) * (x[i][d] - x[j][d]);
   const double r = std::sqrt(rsq);
-  const double stop = squeeze::stop_rate_for(p, mass_of(i), mass_of(j), update->dt);
+  // the partner counts of the last force evaluation (none yet: the pair alone)
+  const double stop = squeeze::stop_rate_for(p, mass_share(i), mass_share(j), update->dt);
   switch (kind) {
     case FormKind::OCTAVE:
       fforce = squeeze::pair_fpair<FormKind::OCTAVE>(p, r, radi, radj, dvdx, stop);

@@ -115,6 +115,19 @@ class PairSqueezePowerlaw : public Pair {
   double stat_residual_max;
   double mass_of(int i) const;    // per-atom or per-type mass
 
+  // vreg auto in packings: per atom (owned and ghost) the number z of its pairs inside gapcut
+  // that use vreg auto, counted before each plain force evaluation; such a pair's cap takes the
+  // atoms' mass shares m / z (squeeze::stop_rate_for), which bounds the explicit step of the
+  // capped dampers of all pairs together, not of one pair alone
+  bool vreg_auto_any;
+  std::vector<double> partners;
+  void count_partners();
+  double mass_share(int i) const
+  {
+    return squeeze::mass_share(mass_of(i),
+                               i < static_cast<int>(partners.size()) ? partners[i] : 0.0);
+  }
+
   // pair-owned communication of one per-atom array of comm_width doubles
   double *comm_ptr;
   int comm_width;

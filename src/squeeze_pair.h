@@ -84,8 +84,9 @@ struct PairGeometry {
 
 // Signed force magnitude (> 0 repulsive: on approach) for a pair already known to be inside
 // gapcut; r: centre distance, dvdx = (v_i - v_j) . (x_i - x_j). P must match p.n (or GENERAL).
-// stop_rate = m_eff / dt, used where p.vreg_auto is set: there the force is at most
-// stop_rate |V|, the force that stops the pair's relative motion within one step. That is the
+// stop_rate = m_eff / dt (stop_rate_for: m_eff of the atoms' mass shares in a packing), used where
+// p.vreg_auto is set: there the force is at most stop_rate |V|, the force that stops the pair's
+// relative motion within one step (alone; in a packing its share of it). That is the
 // linear law below the speed V* = (A dt / m_eff)^(1/(1-n)) at which A V^n = m_eff V / dt (A: the
 // force per unit V^n at this gap), found without a power: for n < 1, dF/dV = n F / V would
 // otherwise grow without bound as V -> 0 and the plain mode would chatter. V* -> 0 as dt -> 0.
@@ -127,10 +128,21 @@ SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, d
   return pair_force<KIND, P>(p, r, radi, radj, dvdx, geo, stop_rate) * geo.rinv;
 }
 
-// m_eff / dt for pair_force(), computed only where the pair's parameters ask for it
-SQUEEZE_FUNCTION double stop_rate_for(const PairParams &p, double mi, double mj, double dt)
+// The cap of vreg auto for pair_force(), computed only where the pair's parameters ask for it:
+// m_eff / dt with m_eff = si sj / (si + sj) of the atoms' mass shares s = m / z, z an atom's
+// number of capped pairs (the pair alone: its reduced mass). Why shares: the explicit step of all
+// capped dampers C = sum_p c_p a_p a_p^T (a_p: +e on i, -e on j) together has
+//   dt lambda_max(M^-1 C) <= 2 dt max_i sum_{p at i} c_p / m_i <= 2 max_i sum_{p at i} s_i / m_i = 2
+// (m_eff <= s_i), so no mode grows; with s = m a crystal's modes grow (dt lambda = 4 for fcc).
+SQUEEZE_FUNCTION double stop_rate_for(const PairParams &p, double si, double sj, double dt)
 {
-  return p.vreg_auto ? mi * mj / ((mi + mj) * dt) : 0.0;
+  return p.vreg_auto ? si * sj / ((si + sj) * dt) : 0.0;
+}
+
+// an atom's mass share for stop_rate_for(): m / z for z capped pairs (none counted: m)
+SQUEEZE_FUNCTION double mass_share(double m, double z)
+{
+  return z > 1.0 ? m / z : m;
 }
 
 // Stable mode (squeeze_implicit.h): the pair's damper at its frozen gap, F = A |V|^n above vreg.

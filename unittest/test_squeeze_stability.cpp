@@ -321,6 +321,135 @@ TEST(Suspension, LargeTimeStepStableModeNeverAddsEnergy)
   EXPECT_GT(0.05 / tau_min, 2.0) << "tau_min = " << tau_min;
 }
 
+namespace {
+// the CPU style, and squeeze/powerlaw/kk where LAMMPS has KOKKOS
+std::vector<bool> styles_to_test()
+{
+  std::vector<bool> kokkos = {false};
+  if (LAMMPS_NS::Info::has_package("KOKKOS")) kokkos.push_back(true);
+  return kokkos;
+}
+}    // namespace
+
+/* ----------------------------------------------------------------------
+   vreg auto in a packing (issue 9, item 6): an fcc crystal of spheres (12 partners each inside
+   gapcut), n = 0.5, the default vreg auto, random velocities, no other force, plain mode at a
+   step far beyond the unregularised force's limit. The drift velocity of each step (v + dt f /
+   2m, the velocity the next positions move with) must never gain kinetic energy: the cap keeps
+   dt lambda_max(M^-1 C) <= 2 for the capped damping matrix C. A per-pair cap at m_eff / dt
+   does not: on this lattice it gives dt lambda_max = 4 (the X-point mode).
+------------------------------------------------------------------------- */
+
+namespace {
+// kinetic energy of the drift velocities after each of `steps` steps (first entry: the start)
+std::vector<double> packing_drift_energy(double dt, int steps, bool kokkos, std::string &failed)
+{
+  std::vector<const char *> args = {"pack", "-log", "none", "-echo", "none", "-screen", "none",
+                                    "-nocite"};
+  if (kokkos)
+    for (const char *a : {"-k", "on", "t", "1", "-sf", "kk"}) args.push_back(a);
+  auto *lmp = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()),
+                                    MPI_COMM_WORLD);
+  std::vector<double> ke;
+  failed.clear();
+  try {
+    // fcc with nearest-neighbour distance 1 (a = sqrt 2): gap 0.1 to the 12 nearest, 0.51 to the
+    // next (beyond gapcut 0.25)
+    for (const char *line :
+         {"units lj", "atom_style sphere", "atom_modify map array", "comm_modify vel yes",
+          "lattice fcc 1.4142135623730951", "region box block 0 4 0 4 0 4", "create_box 1 box",
+          "create_atoms 1 box", "set type 1 diameter 0.9", "velocity all create 0.01 4711 loop geom",
+          "pair_style squeeze/powerlaw", "pair_coeff * * 1.0 0.5 0.25 smin 0.01",
+          "neighbor 0.3 bin", "neigh_modify every 1 delay 0 check yes", "fix step all nve",
+          "thermo 0"})
+      lmp->input->one(line);
+    lmp->input->one(("timestep " + std::to_string(dt)).c_str());
+    auto drift_energy = [&]() {
+      double e = 0.0;
+      auto *atom = lmp->atom;
+      for (int i = 0; i < atom->nlocal; i++)
+        for (int c = 0; c < 3; c++) {
+          const double vd = atom->v[i][c] + 0.5 * dt * atom->f[i][c] / atom->rmass[i];
+          e += 0.5 * atom->rmass[i] * vd * vd;
+        }
+      return e;
+    };
+    lmp->input->one("run 0 post no");
+    ke.push_back(drift_energy());
+    for (int k = 0; k < steps; k++) {
+      lmp->input->one("run 1 pre no post no");
+      ke.push_back(drift_energy());
+    }
+  } catch (std::exception &e) {
+    failed = e.what();
+  }
+  delete lmp;
+  return ke;
+}
+}    // namespace
+
+TEST(Packing, AutomaticLowSpeedLawNeverRaisesTheKineticEnergy)
+{
+  for (bool kokkos : styles_to_test()) {
+    std::string failed;
+    const double dt = 0.5;
+    const auto ke = packing_drift_energy(dt, 40, kokkos, failed);
+    ASSERT_TRUE(failed.empty()) << failed;
+    double worst = 0.0;
+    for (std::size_t k = 1; k < ke.size(); ++k) {
+      worst = std::fmax(worst, ke[k] / ke[k - 1]);
+      EXPECT_LE(ke[k], ke[k - 1] * (1 + 1e-12)) << "kk " << kokkos << " step " << k;
+    }
+    std::printf("fcc packing, n = 0.5, vreg auto, dt = %g (%s): drift kinetic energy %.3e -> "
+                "%.3e in 40 steps, largest step-to-step ratio %.6f\n",
+                dt, kokkos ? "kk" : "cpu", ke.front(), ke.back(), worst);
+    EXPECT_LT(ke.back(), 0.5 * ke.front());
+  }
+}
+
+TEST(Packing, CapUsesTheAtomsMassShares)
+{
+  // three equal spheres in a row (gaps 0.1), the outer two approaching the middle one at w: the
+  // middle sphere has z = 2 capped pairs, the outer ones z = 1, so each pair is capped at the
+  // reduced mass of the shares m and m / 2, m / 3, over dt: F = m w / (3 dt) on an outer sphere
+  // (a per-pair cap would give m w / (2 dt)); tau of those pairs = (m / 2) dt / (m / 3) = 1.5 dt
+  for (bool kokkos : styles_to_test()) {
+    auto force_on_first = [&](const char *coeff_extra, double *tau) {
+      std::vector<const char *> args = {"cap", "-log", "none", "-echo", "none", "-screen", "none",
+                                        "-nocite"};
+      if (kokkos)
+        for (const char *a : {"-k", "on", "t", "1", "-sf", "kk"}) args.push_back(a);
+      auto *lmp = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()),
+                                        const_cast<char **>(args.data()), MPI_COMM_WORLD);
+      for (const char *line :
+           {"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f",
+            "comm_modify vel yes", "region box block -5 5 -5 5 -5 5", "create_box 1 box",
+            "create_atoms 1 single -1.1 0 0", "create_atoms 1 single 0 0 0",
+            "create_atoms 1 single 1.1 0 0", "set type 1 diameter 1.0", "set atom 1 vx 0.01",
+            "set atom 3 vx -0.01", "pair_style squeeze/powerlaw", "timestep 1.0"})
+        lmp->input->one(line);
+      lmp->input->one((std::string("pair_coeff * * 1.0 0.5 0.25 smin 0.01 ") + coeff_extra).c_str());
+      lmp->input->one("run 0 post no");
+      const int k = lmp->atom->map(1);
+      const double fx = lmp->atom->f[k][0], m = lmp->atom->rmass[k];
+      int dim = 0;
+      *tau = *static_cast<double *>(lmp->force->pair->extract("tau_min", dim));
+      delete lmp;
+      return std::make_pair(fx, m);
+    };
+    double tau = 0.0, tau0 = 0.0;
+    const auto capped = force_on_first("", &tau);
+    const auto plain = force_on_first("vreg 0", &tau0);
+    const double m = capped.second, w = 0.01, dt = 1.0;
+    std::printf("3 in a row (%s): force %.12g, shares cap -m w / (3 dt) = %.12g, uncapped %.6g; "
+                "tau %.6g dt\n",
+                kokkos ? "kk" : "cpu", capped.first, -m * w / (3 * dt), plain.first, tau / dt);
+    EXPECT_LT(plain.first, capped.first * 2.0);    // the premise: the cap binds (F < 0: repulsion)
+    EXPECT_NEAR(capped.first, -m * w / (3 * dt), 1e-12 * m * w);
+    EXPECT_NEAR(tau, 1.5 * dt, 1e-12 * dt);
+  }
+}
+
 TEST(Diagnostic, TauMinExtractComputeAndWarning)
 {
   const char *args[] = {"diag", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
@@ -521,16 +650,6 @@ TEST(NBodyStableEnergy, LubricationNeverRaisesTheKineticEnergy)
     EXPECT_LE(got.max_power, 1e-9) << "n=" << n;
   }
 }
-
-namespace {
-// the CPU style, and squeeze/powerlaw/kk where LAMMPS has KOKKOS
-std::vector<bool> styles_to_test()
-{
-  std::vector<bool> kokkos = {false};
-  if (LAMMPS_NS::Info::has_package("KOKKOS")) kokkos.push_back(true);
-  return kokkos;
-}
-}    // namespace
 
 TEST(NBodyStableHeld, FrozenFloorStaysPut)
 {

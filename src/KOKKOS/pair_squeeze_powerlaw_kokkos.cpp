@@ -210,6 +210,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
   nall = atom->nlocal + atom->nghost;
 
   if (neighbor->ago == 0) check_radii_on_device();
+  if (vreg_auto_any && !implicit_now()) count_partners_kk();
 
   // one dispatch per compute(): form x power x list flavour x newton x scatter x virial; the
   // specialised powers only for OCTAVE, the paper forms (comparisons) take the general pow
@@ -307,6 +308,7 @@ template <class DeviceType> struct SqueezePairScan {
   typename AT::t_float_1d_randomread radius, rmass;
   typename AT::t_int_1d_randomread type;
   typename SqueezeParamsDual<DeviceType>::t_dev_const params;
+  Kokkos::View<const double *, DeviceType> partners;    // vreg auto: capped pairs per atom
   double dt;
 
   // pair (i, its jj-th neighbour) within gapcut: j, centre distance r, (v_i - v_j) . (x_i - x_j)
@@ -349,7 +351,11 @@ struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
       if (!this->inside(i, jj, j, r, dvdx)) continue;
       const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
       squeeze::PairGeometry geo;
-      const double stop = capping ? squeeze::stop_rate_for(p, m[i], m[j], this->dt) : 0.0;
+      const auto &z = this->partners;
+      const double stop = capping && p.vreg_auto
+                              ? squeeze::stop_rate_for(p, squeeze::mass_share(m[i], z[i]),
+                                                       squeeze::mass_share(m[j], z[j]), this->dt)
+                              : 0.0;
       double F = squeeze::pair_force<KIND>(p, r, this->radius[i], this->radius[j], dvdx, geo, stop);
       const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
       if (speed == 0.0) continue;
@@ -418,6 +424,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_scan(Scan &scan)
   scan.rmass = rmass;
   scan.type = type;
   scan.params = k_params.template view<DeviceType>();
+  scan.partners = d_partners;
   scan.dt = update->dt;
 }
 
@@ -528,6 +535,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.d_ilist = k_list->d_ilist;
   kernel.d_numneigh = k_list->d_numneigh;
   kernel.params = k_params.template view<DeviceType>();
+  kernel.partners = d_partners;
   kernel.nlocal = nlocal;
   kernel.vflag_global = vflag_global;
   kernel.vflag_atom = vflag_atom;
@@ -826,6 +834,43 @@ void PairSqueezePowerlawKokkos<DeviceType>::implicit_forces_kk(int vflag)
     }
     if (top == this && vatom) k_vatom.template modify<LMPHostType>();
   }
+}
+
+// vreg auto in packings: the CPU class's count_partners() on the device (atomic counts, once per
+// force evaluation); a full list counts each pair at its own i only
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_partners_kk()
+{
+  fit(d_partners, nall, "pair:squeeze:partners");
+  Kokkos::deep_copy(d_partners, 0.0);
+  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
+  auto neighbors = k_list->d_neighbors;
+  auto ilist = k_list->d_ilist;
+  auto numneigh = k_list->d_numneigh;
+  auto x_ = x;
+  auto radius_ = radius;
+  auto type_ = type;
+  auto params = k_params.template view<DeviceType>();
+  auto z = d_partners;
+  const int nlocal_ = nlocal;
+  const bool to_j = neighflag != FULL;
+  const bool newton = force->newton_pair != 0;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, list->inum), KOKKOS_LAMBDA(const int ii) {
+        const int i = ilist(ii);
+        for (int jj = 0; jj < numneigh(i); jj++) {
+          const int j = neighbors(i, jj) & NEIGHMASK;
+          const squeeze::PairParams &p = params(type_(i), type_(j));
+          if (!p.vreg_auto) continue;
+          double rsq = 0.0;
+          for (int d = 0; d < 3; d++) rsq += (x_(i, d) - x_(j, d)) * (x_(i, d) - x_(j, d));
+          const double reach = radius_(i) + radius_(j) + p.gapcut;
+          if (rsq > reach * reach) continue;
+          Kokkos::atomic_add(&z(i), 1.0);
+          if (to_j && (newton || j < nlocal_)) Kokkos::atomic_add(&z(j), 1.0);
+        }
+      });
+  if (newton && to_j) comm_device_array(d_partners.data(), 1, false);
+  comm_device_array(d_partners.data(), 1, true);
 }
 
 template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::memory_usage()
