@@ -61,7 +61,7 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
     maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
-    stable_tol(1e-10), stable_iter(50), vreg_auto_any(false), integrate_groups(0), move_groups(0), stat_solves(0),
+    stable_tol(1e-10), stable_iter(50), vreg_auto_any(false), shares_build(-1), integrate_groups(0), move_groups(0), stat_solves(0),
     stat_newton(0), stat_cg(0), stat_unconverged(0), stat_guard(0), stat_newton_max(0),
     warned_unconverged(0), stat_residual_max(0.0), comm_ptr(nullptr), comm_width(0),
     check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
@@ -135,7 +135,7 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   if (neighbor->ago == 0) check_radii_against_cutoff();
 
   const bool newton = force->newton_pair != 0;
-  if (vreg_auto_any && !implicit_now()) count_partners();
+  if (vreg_auto_any && !implicit_now() && shares_stale()) count_partners();
   // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
   // x virial/energy tally x newton. Stable mode in dynamics: no force here; fix SQUEEZE_STABLE
   // adds the implicit ones (stable_step) once every other force is known.
@@ -300,17 +300,31 @@ double PairSqueezePowerlaw::mass_of(int i) const
   return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
 }
 
-// z per atom: its vreg-auto pairs inside gapcut, counted where the pair is listed, summed on the
-// owner (newton on) and sent to the ghosts
+// The counts hold from one neighbour-list build to the next (ghost indices and the list are
+// fixed in between): counted again after a build
+bool PairSqueezePowerlaw::shares_stale() const
+{
+  return shares_build != neighbor->ncalls ||
+      static_cast<int>(shares.size()) != atom->nlocal + atom->nghost;
+}
+
+// m / z per atom, z its vreg-auto pairs within gapcut + skin now, at a neighbour-list build, counted
+// where the pair is listed, summed on the owner (newton on) and sent to the ghosts. Until the
+// next build no pair moves closer by more than the skin, so every pair that enters gapcut is
+// among them: z bounds the capped pairs of the atom at every step (a count inside gapcut at each
+// step would be exact, at the price of a pass over the list every step: 40 to 70% of the pair
+// time on a suspension).
 void PairSqueezePowerlaw::count_partners()
 {
+  shares_build = neighbor->ncalls;
+  const double skin = neighbor->skin;
   const double *const *const x = atom->x;
   const double *const radius = atom->radius;
   const int *const type = atom->type;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   const int stride = atom_ntypes + 1;
   const bool newton = force->newton_pair != 0;
-  partners.assign(nall, 0.0);
+  shares.assign(nall, 0.0);    // the counts z first
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
     const int *const jlist = list->firstneigh[i];
@@ -320,14 +334,15 @@ void PairSqueezePowerlaw::count_partners()
       if (!p.vreg_auto) continue;
       double rsq = 0.0;
       for (int d = 0; d < 3; d++) rsq += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
-      const double reach = radius[i] + radius[j] + p.gapcut;
+      const double reach = radius[i] + radius[j] + p.gapcut + skin;
       if (rsq > reach * reach) continue;
-      partners[i] += 1.0;
-      if (newton || j < nlocal) partners[j] += 1.0;
+      shares[i] += 1.0;
+      if (newton || j < nlocal) shares[j] += 1.0;
     }
   }
-  if (newton) comm_array(partners.data(), 1, false);
-  comm_array(partners.data(), 1, true);
+  if (newton) comm_array(shares.data(), 1, false);
+  comm_array(shares.data(), 1, true);
+  for (int i = 0; i < nall; i++) shares[i] = squeeze::mass_share(mass_of(i), shares[i]);
 }
 
 namespace {

@@ -115,17 +115,18 @@ class PairSqueezePowerlaw : public Pair {
   double stat_residual_max;
   double mass_of(int i) const;    // per-atom or per-type mass
 
-  // vreg auto in packings: per atom (owned and ghost) the number z of its pairs inside gapcut
-  // that use vreg auto, counted before each plain force evaluation; such a pair's cap takes the
-  // atoms' mass shares m / z (squeeze::stop_rate_for), which bounds the explicit step of the
-  // capped dampers of all pairs together, not of one pair alone
+  // vreg auto in packings: per atom (owned and ghost) the number z of its vreg-auto pairs that
+  // can come inside gapcut before the next neighbour-list build (within gapcut + skin at the
+  // build); such a pair's cap takes the atoms' mass shares m / z (squeeze::stop_rate_for), which
+  // bounds the explicit step of the capped dampers of all pairs together, not of one pair alone
   bool vreg_auto_any;
-  std::vector<double> partners;
+  std::vector<double> shares;    // per atom m / z (m where z = 0)
+  bigint shares_build;           // neighbor->ncalls when the shares were counted
+  bool shares_stale() const;
   void count_partners();
   double mass_share(int i) const
   {
-    return squeeze::mass_share(mass_of(i),
-                               i < static_cast<int>(partners.size()) ? partners[i] : 0.0);
+    return i < static_cast<int>(shares.size()) ? shares[i] : mass_of(i);
   }
 
   // pair-owned communication of one per-atom array of comm_width doubles

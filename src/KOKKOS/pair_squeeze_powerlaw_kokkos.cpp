@@ -210,7 +210,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
   nall = atom->nlocal + atom->nghost;
 
   if (neighbor->ago == 0) check_radii_on_device();
-  if (vreg_auto_any && !implicit_now()) count_partners_kk();
+  if (vreg_auto_any && !implicit_now() && shares_stale()) count_partners_kk();
 
   // one dispatch per compute(): form x power x list flavour x newton x scatter x virial; the
   // specialised powers only for OCTAVE, the paper forms (comparisons) take the general pow
@@ -308,7 +308,7 @@ template <class DeviceType> struct SqueezePairScan {
   typename AT::t_float_1d_randomread radius, rmass;
   typename AT::t_int_1d_randomread type;
   typename SqueezeParamsDual<DeviceType>::t_dev_const params;
-  Kokkos::View<const double *, DeviceType> partners;    // vreg auto: capped pairs per atom
+  Kokkos::View<const double *, DeviceType> shares;    // vreg auto: mass shares m / z
   double dt;
 
   // pair (i, its jj-th neighbour) within gapcut: j, centre distance r, (v_i - v_j) . (x_i - x_j)
@@ -351,10 +351,8 @@ struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
       if (!this->inside(i, jj, j, r, dvdx)) continue;
       const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
       squeeze::PairGeometry geo;
-      const auto &z = this->partners;
       const double stop = capping && p.vreg_auto
-                              ? squeeze::stop_rate_for(p, squeeze::mass_share(m[i], z[i]),
-                                                       squeeze::mass_share(m[j], z[j]), this->dt)
+                              ? squeeze::stop_rate_for(p, this->shares[i], this->shares[j], this->dt)
                               : 0.0;
       double F = squeeze::pair_force<KIND>(p, r, this->radius[i], this->radius[j], dvdx, geo, stop);
       const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
@@ -424,7 +422,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_scan(Scan &scan)
   scan.rmass = rmass;
   scan.type = type;
   scan.params = k_params.template view<DeviceType>();
-  scan.partners = d_partners;
+  scan.shares = d_shares;
   scan.dt = update->dt;
 }
 
@@ -535,7 +533,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.d_ilist = k_list->d_ilist;
   kernel.d_numneigh = k_list->d_numneigh;
   kernel.params = k_params.template view<DeviceType>();
-  kernel.partners = d_partners;
+  kernel.shares = d_shares;
   kernel.nlocal = nlocal;
   kernel.vflag_global = vflag_global;
   kernel.vflag_atom = vflag_atom;
@@ -837,11 +835,13 @@ void PairSqueezePowerlawKokkos<DeviceType>::implicit_forces_kk(int vflag)
 }
 
 // vreg auto in packings: the CPU class's count_partners() on the device (atomic counts, once per
-// force evaluation); a full list counts each pair at its own i only
+// neighbour-list build, then the shares m / z); a full list counts each pair at its own i only
 template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_partners_kk()
 {
-  fit(d_partners, nall, "pair:squeeze:partners");
-  Kokkos::deep_copy(d_partners, 0.0);
+  shares_build = neighbor->ncalls;
+  const double skin = neighbor->skin;
+  fit(d_shares, nall, "pair:squeeze:partners");
+  Kokkos::deep_copy(d_shares, 0.0);
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
   auto neighbors = k_list->d_neighbors;
   auto ilist = k_list->d_ilist;
@@ -850,7 +850,7 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
   auto radius_ = radius;
   auto type_ = type;
   auto params = k_params.template view<DeviceType>();
-  auto z = d_partners;
+  auto z = d_shares;
   const int nlocal_ = nlocal;
   const bool to_j = neighflag != FULL;
   const bool newton = force->newton_pair != 0;
@@ -863,14 +863,22 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
           if (!p.vreg_auto) continue;
           double rsq = 0.0;
           for (int d = 0; d < 3; d++) rsq += (x_(i, d) - x_(j, d)) * (x_(i, d) - x_(j, d));
-          const double reach = radius_(i) + radius_(j) + p.gapcut;
+          const double reach = radius_(i) + radius_(j) + p.gapcut + skin;
           if (rsq > reach * reach) continue;
           Kokkos::atomic_add(&z(i), 1.0);
           if (to_j && (newton || j < nlocal_)) Kokkos::atomic_add(&z(j), 1.0);
         }
       });
-  if (newton && to_j) comm_device_array(d_partners.data(), 1, false);
-  comm_device_array(d_partners.data(), 1, true);
+  if (newton && to_j) comm_device_array(d_shares.data(), 1, false);
+  comm_device_array(d_shares.data(), 1, true);
+  auto m_ = rmass;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, nall),
+      KOKKOS_LAMBDA(const int i) { z(i) = squeeze::mass_share(m_(i), z(i)); });
+  // the host copy, for single() and shares_stale()
+  auto host = Kokkos::create_mirror_view(d_shares);
+  Kokkos::deep_copy(host, d_shares);
+  shares.assign(host.data(), host.data() + nall);
 }
 
 template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::memory_usage()

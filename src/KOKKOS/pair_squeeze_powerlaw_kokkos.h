@@ -77,7 +77,7 @@ struct PairSqueezePowerlawKernel {
   typename AT::t_v_array_randomread v;
   typename AT::t_float_1d_randomread radius;
   typename AT::t_float_1d_randomread rmass;    // for vreg auto (atom_style sphere has rmass)
-  Kokkos::View<const double *, DeviceType> partners;    // vreg auto: capped pairs per atom
+  Kokkos::View<const double *, DeviceType> shares;    // vreg auto: mass shares m / z
   double dt = 0.0;
   typename AT::t_int_1d_randomread type;
   SqueezeForceScatter<DeviceType, Dup> dup_f;
@@ -128,10 +128,7 @@ struct PairSqueezePowerlawKernel {
 
       const double dvdx =
           (vxtmp - v(j, 0)) * delx + (vytmp - v(j, 1)) * dely + (vztmp - v(j, 2)) * delz;
-      const double stop = p.vreg_auto ? squeeze::stop_rate_for(
-                                            p, squeeze::mass_share(rmass[i], partners[i]),
-                                            squeeze::mass_share(rmass[j], partners[j]), dt)
-                                      : 0.0;
+      const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, shares[i], shares[j], dt) : 0.0;
       const double fpair = squeeze::pair_fpair<KIND, POW>(p, sqrt(rsq), radi, radj, dvdx, stop);
       const F_FLOAT fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
       fxtmp += fx;
@@ -212,7 +209,7 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   // device copies of the OCTAVE tables, keyed by the host table they copy (one per n in use)
   std::vector<std::pair<const double *, Kokkos::View<double *, DeviceType>>> d_cells;
   Kokkos::View<double *, DeviceType> d_maxrad;
-  Kokkos::View<double *, DeviceType> d_partners;    // vreg auto: the CPU class's partners
+  Kokkos::View<double *, DeviceType> d_shares;    // vreg auto: the CPU class's shares
 
   int neighflag;
   int nlocal, nall;
