@@ -312,7 +312,7 @@ bool PairSqueezePowerlaw::shares_stale() const
 // where the pair is listed, summed on the owner (newton on) and sent to the ghosts. Until the
 // next build no pair moves closer by more than the skin, so every pair that enters gapcut is
 // among them: z bounds the capped pairs of the atom at every step (a count inside gapcut at each
-// step would be exact, at the price of a pass over the list every step: 40 to 70% of the pair
+// step would be exact, at the price of a pass over the list every step: 10 to 70% of the pair
 // time on a suspension).
 void PairSqueezePowerlaw::count_partners()
 {
