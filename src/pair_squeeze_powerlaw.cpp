@@ -61,8 +61,9 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
     maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
-    stable_tol(1e-10), stable_iter(50), vreg_auto_any(false), shares_build(-1), integrate_groups(0), move_groups(0), stat_solves(0),
-    stat_newton(0), stat_cg(0), stat_unconverged(0), stat_guard(0), stat_newton_max(0),
+    stable_tol(1e-10), stable_iter(50), vreg_auto_any(false), shares_build(-1),
+    integrate_groups(0), move_groups(0), stat_solves(0), stat_newton(0), stat_cg(0),
+    stat_unconverged(0), stat_guard(0), stat_newton_max(0),
     warned_unconverged(0), stat_residual_max(0.0), comm_ptr(nullptr), comm_width(0),
     check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
     outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0),
@@ -308,12 +309,12 @@ bool PairSqueezePowerlaw::shares_stale() const
       static_cast<int>(shares.size()) != atom->nlocal + atom->nghost;
 }
 
-// m / z per atom, z its vreg-auto pairs within gapcut + skin now, at a neighbour-list build, counted
-// where the pair is listed, summed on the owner (newton on) and sent to the ghosts. Until the
-// next build no pair moves closer by more than the skin, so every pair that enters gapcut is
-// among them: z bounds the capped pairs of the atom at every step (a count inside gapcut at each
-// step would be exact, at the price of a pass over the list every step: 10 to 70% of the pair
-// time on a suspension).
+// m / z per atom, z its vreg-auto pairs within gapcut + skin now, at a neighbour-list build,
+// counted where the pair is listed, summed on the owner (newton on) and sent to the ghosts.
+// Until the next build no pair moves closer by more than the skin, so every pair that enters
+// gapcut is among them: z bounds the capped pairs of the atom at every step (a count inside
+// gapcut at each step would be exact, at the price of a pass over the list every step: 10 to 70%
+// of the pair time on a suspension).
 void PairSqueezePowerlaw::count_partners()
 {
   shares_build = neighbor->ncalls;

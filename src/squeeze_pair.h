@@ -132,7 +132,8 @@ SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, d
 // m_eff / dt with m_eff = si sj / (si + sj) of the atoms' mass shares s = m / z, z an atom's
 // number of capped pairs (the pair alone: its reduced mass). Why shares: the explicit step of all
 // capped dampers C = sum_p c_p a_p a_p^T (a_p: +e on i, -e on j) together has
-//   dt lambda_max(M^-1 C) <= 2 dt max_i sum_{p at i} c_p / m_i <= 2 max_i sum_{p at i} s_i / m_i = 2
+//   dt lambda_max(M^-1 C) <= 2 dt max_i sum_{p at i} c_p / m_i
+//                         <= 2 max_i sum_{p at i} s_i / m_i = 2
 // (m_eff <= s_i), so no mode grows; with s = m a crystal's modes grow (dt lambda = 4 for fcc).
 SQUEEZE_FUNCTION double stop_rate_for(const PairParams &p, double si, double sj, double dt)
 {

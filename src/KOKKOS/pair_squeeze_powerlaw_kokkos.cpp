@@ -351,9 +351,9 @@ struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
       if (!this->inside(i, jj, j, r, dvdx)) continue;
       const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
       squeeze::PairGeometry geo;
-      const double stop = capping && p.vreg_auto
-                              ? squeeze::stop_rate_for(p, this->shares[i], this->shares[j], this->dt)
-                              : 0.0;
+      const auto &s = this->shares;
+      const double stop =
+          capping && p.vreg_auto ? squeeze::stop_rate_for(p, s[i], s[j], this->dt) : 0.0;
       double F = squeeze::pair_force<KIND>(p, r, this->radius[i], this->radius[j], dvdx, geo, stop);
       const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
       if (speed == 0.0) continue;
