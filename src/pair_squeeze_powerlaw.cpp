@@ -242,6 +242,7 @@ void PairSqueezePowerlaw::eval()
   int *const *const firstneigh = list->firstneigh;
   const squeeze::PairParams *const par = params.data();
   const int stride = atom_ntypes + 1;
+  const double *const share = shares.data();    // counted by compute() where vreg auto is used
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -266,8 +267,7 @@ void PairSqueezePowerlaw::eval()
 
       const double dvdx =
           (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
-      const double stop =
-          p.vreg_auto ? squeeze::stop_rate_for(p, mass_share(i), mass_share(j), dt) : 0.0;
+      const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, share[i], share[j], dt) : 0.0;
       const double fpair =
           squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx, stop);
       const double fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;

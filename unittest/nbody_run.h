@@ -24,6 +24,18 @@
 
 namespace squeeze_test {
 
+// A LAMMPS instance that writes nothing (no log, echo, screen, citations); kokkos: with
+// -k on t 1 -sf kk (squeeze/powerlaw/kk, fix nve/kk, ...)
+inline LAMMPS_NS::LAMMPS *quiet_lammps(const char *name, bool kokkos = false)
+{
+  std::vector<const char *> args = {name, "-log", "none", "-echo", "none", "-screen", "none",
+                                    "-nocite"};
+  if (kokkos)
+    for (const char *a : {"-k", "on", "t", "1", "-sf", "kk"}) args.push_back(a);
+  return new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()),
+                               MPI_COMM_WORLD);
+}
+
 struct NBodyResult {
   std::vector<std::vector<double>> gaps;    // per sample: the listed pairs' gaps
   std::vector<double> x, v, f;    // final state, 3 per sphere (f: last step's forces)
@@ -37,19 +49,14 @@ struct NBodyResult {
 // Runs s in LAMMPS with time step dt: `chunks` samples every `chunk` steps (per_step: also the
 // lubrication power after every step, which needs runs of one step). style_args follow
 // "pair_style squeeze/powerlaw"; held spheres are left out of fix nve. kokkos: the run with
-// -k on t 1 -sf kk (squeeze/powerlaw/kk, fix nve/kk, ...).
+// the kk styles (quiet_lammps).
 inline NBodyResult run_nbody(const Spheres &s, double dt, long chunk, int chunks,
                              const std::vector<int> &pairs, const std::string &style_args,
                              bool per_step = false, const std::vector<std::string> &extra = {},
                              std::vector<double> *virial = nullptr, bool kokkos = false)
 {
   NBodyResult out;
-  std::vector<const char *> args = {"nbody", "-log", "none", "-echo", "none", "-screen", "none",
-                                    "-nocite"};
-  if (kokkos)
-    for (const char *a : {"-k", "on", "t", "1", "-sf", "kk"}) args.push_back(a);
-  auto *lmp = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()),
-                                    MPI_COMM_WORLD);
+  auto *lmp = quiet_lammps("nbody", kokkos);
   auto cmd = [&](const std::string &line) { lmp->input->one(line.c_str()); };
   char buf[512];
   const int N = s.count();

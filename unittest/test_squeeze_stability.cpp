@@ -344,12 +344,7 @@ namespace {
 // kinetic energy of the drift velocities after each of `steps` steps (first entry: the start)
 std::vector<double> packing_drift_energy(double dt, int steps, bool kokkos, std::string &failed)
 {
-  std::vector<const char *> args = {"pack", "-log", "none", "-echo", "none", "-screen", "none",
-                                    "-nocite"};
-  if (kokkos)
-    for (const char *a : {"-k", "on", "t", "1", "-sf", "kk"}) args.push_back(a);
-  auto *lmp = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()),
-                                    MPI_COMM_WORLD);
+  auto *lmp = squeeze_test::quiet_lammps("pack", kokkos);
   std::vector<double> ke;
   failed.clear();
   try {
@@ -415,12 +410,7 @@ TEST(Packing, CapUsesTheAtomsMassShares)
   // (a per-pair cap would give m w / (2 dt)); tau of those pairs = (m / 2) dt / (m / 3) = 1.5 dt
   for (bool kokkos : styles_to_test()) {
     auto force_on_first = [&](const char *coeff_extra, double *tau) {
-      std::vector<const char *> args = {"cap", "-log", "none", "-echo", "none", "-screen", "none",
-                                        "-nocite"};
-      if (kokkos)
-        for (const char *a : {"-k", "on", "t", "1", "-sf", "kk"}) args.push_back(a);
-      auto *lmp = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()),
-                                        const_cast<char **>(args.data()), MPI_COMM_WORLD);
+      auto *lmp = squeeze_test::quiet_lammps("cap", kokkos);
       for (const char *line :
            {"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f",
             "comm_modify vel yes", "region box block -5 5 -5 5 -5 5", "create_box 1 box",
@@ -499,10 +489,7 @@ TEST(Diagnostic, KokkosStyleReportsTheSameTauMin)
   if (!LAMMPS_NS::Info::has_package("KOKKOS")) GTEST_SKIP() << "LAMMPS without KOKKOS";
   // the kk style computes tau_min on the device with the same core functions
   auto tau_of = [](bool kokkos) {
-    std::vector<const char *> args = {"diag", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
-    if (kokkos)
-      for (const char *a : {"-k", "on", "t", "1", "-sf", "kk"}) args.push_back(a);
-    auto *lmp = new LAMMPS_NS::LAMMPS(static_cast<int>(args.size()), const_cast<char **>(args.data()), MPI_COMM_WORLD);
+    auto *lmp = squeeze_test::quiet_lammps("diag", kokkos);
     for (const char *line : {"units lj", "atom_style sphere", "comm_modify vel yes", "lattice sc 0.8",
                              "region box block 0 4 0 4 0 4", "create_box 1 box", "create_atoms 1 box",
                              "set type 1 diameter 1.0", "velocity all create 0.1 1234 loop geom",

@@ -176,6 +176,19 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::check_ra
 
 /* ---------------------------------------------------------------------- */
 
+// the atom views and counts of this step (after the syncs of the caller)
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::take_atom_views()
+{
+  x = atomKK->k_x.view<DeviceType>();
+  v = atomKK->k_v.view<DeviceType>();
+  f = atomKK->k_f.view<DeviceType>();
+  radius = atomKK->k_radius.view<DeviceType>();
+  rmass = atomKK->k_rmass.view<DeviceType>();
+  type = atomKK->k_type.view<DeviceType>();
+  nlocal = atom->nlocal;
+  nall = atom->nlocal + atom->nghost;
+}
+
 template <class DeviceType>
 void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
 {
@@ -200,14 +213,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
     atomKK->modified(execution_space, F_MASK);
   k_params.template sync<DeviceType>();
 
-  x = atomKK->k_x.view<DeviceType>();
-  v = atomKK->k_v.view<DeviceType>();
-  f = atomKK->k_f.view<DeviceType>();
-  radius = atomKK->k_radius.view<DeviceType>();
-  rmass = atomKK->k_rmass.view<DeviceType>();
-  type = atomKK->k_type.view<DeviceType>();
-  nlocal = atom->nlocal;
-  nall = atom->nlocal + atom->nghost;
+  take_atom_views();
 
   if (neighbor->ago == 0) check_radii_on_device();
   if (vreg_auto_any && !implicit_now() && shares_stale()) count_partners_kk();
@@ -593,14 +599,7 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::stable_s
   if (!implicit_now()) return;
   atomKK->sync(execution_space, X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | RMASS_MASK);
   atomKK->sync(Host, MASK_MASK);
-  x = atomKK->k_x.view<DeviceType>();
-  v = atomKK->k_v.view<DeviceType>();
-  f = atomKK->k_f.view<DeviceType>();
-  radius = atomKK->k_radius.view<DeviceType>();
-  rmass = atomKK->k_rmass.view<DeviceType>();
-  type = atomKK->k_type.view<DeviceType>();
-  nlocal = atom->nlocal;
-  nall = nlocal + atom->nghost;
+  take_atom_views();
   const double dt = update->dt;
   using Range = Kokkos::RangePolicy<DeviceType>;
 

@@ -214,6 +214,7 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   int neighflag;
   int nlocal, nall;
 
+  void take_atom_views();
   const double *device_table(const double *host_cells);
   void check_radii_on_device();
   // the stiffness diagnostic of the CPU class, as a device reduction over the same pair_force()
