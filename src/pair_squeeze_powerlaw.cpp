@@ -61,10 +61,10 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
     maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
-    stable_tol(1e-10), stable_iter(50), vreg_auto_any(false), shares_build(-1),
+    stable_tol(1e-10), stable_iter(50), stable_all(false), vreg_auto_any(false), shares_build(-1),
     integrate_groups(0), move_groups(0), stat_solves(0), stat_newton(0), stat_cg(0),
     stat_unconverged(0), stat_guard(0), stat_newton_max(0),
-    warned_unconverged(0), stat_residual_max(0.0), comm_ptr(nullptr), comm_width(0),
+    warned_unconverged(0), stat_residual_max(0.0), stat_pairs(0.0), stat_coupled(0.0), comm_ptr(nullptr), comm_width(0),
     check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
     outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0),
     outside_warned(false), announce(true)
@@ -537,6 +537,7 @@ void PairSqueezePowerlaw::stable_step(int vflag)
   squeeze::ImplicitSettings set;
   set.tol = stable_tol;
   set.max_newton = stable_iter;
+  set.stiff_only = !stable_all;
   const squeeze::ImplicitStats st = solver.solve(usol.data(), set);
   record_solve(st);
 
@@ -590,6 +591,8 @@ void PairSqueezePowerlaw::record_solve(const squeeze::ImplicitStats &st)
   stat_guard += st.guard_rounds > 0 ? 1 : 0;
   stat_newton_max = MAX(stat_newton_max, st.newton);
   stat_residual_max = MAX(stat_residual_max, st.residual);
+  stat_pairs += st.pairs;
+  stat_coupled += st.coupled_pairs;
   if (!st.converged || st.guard_violations) {
     ++stat_unconverged;
     if (comm->me == 0 && warned_unconverged < 10)
@@ -612,13 +615,16 @@ void PairSqueezePowerlaw::report_solver()
     utils::logmesg(
         lmp,
         "pair squeeze/powerlaw: step {}: stable mode: {} solves, Newton iterations {:.3g} per "
-        "solve (max {}), CG iterations {:.3g} per solve, largest relative residual {:.3g}{}\n",
+        "solve (max {}), CG iterations {:.3g} per solve, largest relative residual {:.3g}, "
+        "coupled pairs {:.3g}% of {:.4g} per solve{}\n",
         update->ntimestep, stat_solves, double(stat_newton) / stat_solves, stat_newton_max,
         double(stat_cg) / stat_solves, stat_residual_max,
+        stat_pairs > 0.0 ? 100.0 * stat_coupled / stat_pairs : 0.0, stat_pairs / stat_solves,
         stat_unconverged ? fmt::format(", {} not converged", stat_unconverged) : std::string());
   stat_solves = stat_newton = stat_cg = stat_unconverged = stat_guard = 0;
   stat_newton_max = 0;
   stat_residual_max = 0.0;
+  stat_pairs = stat_coupled = 0.0;
 }
 /* ----------------------------------------------------------------------
    stiffness diagnostic: tau = m_eff / (dF/dV) with the pair's own reduced mass
@@ -813,7 +819,8 @@ void PairSqueezePowerlaw::check_radii_against_cutoff()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style squeeze/powerlaw [coeffs FILE] [form NAME] [stable yes|no] [check N]
+   pair_style squeeze/powerlaw [coeffs FILE] [form NAME] [stable yes|no] [stable_tol X]
+     [stable_iter N] [stable_pairs stiff|all] [check N]
 ------------------------------------------------------------------------- */
 
 void PairSqueezePowerlaw::settings(int narg, char **arg)
@@ -823,6 +830,7 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
   stable = false;
   stable_tol = 1e-10;
   stable_iter = 50;
+  stable_all = false;
   check_every = 1000;
   kind = FormKind::OCTAVE;
   int iarg = 0;
@@ -855,6 +863,14 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
             FLERR,
             "pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got {}",
             arg[iarg + 1]);
+    } else if (key == "stable_pairs") {
+      const std::string which = arg[iarg + 1];
+      if (which != "stiff" && which != "all")
+        error->all(FLERR,
+                   "pair_style squeeze/powerlaw: stable_pairs must be stiff (only the pairs the "
+                   "explicit step cannot take are solved together) or all, got {}",
+                   which);
+      stable_all = which == "all";
     } else if (key == "check") {
       check_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (check_every < 0)
@@ -866,7 +882,7 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
       error->all(
           FLERR,
           "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE, form NAME, "
-          "stable yes/no, stable_tol X, stable_iter N or check N",
+          "stable yes/no, stable_tol X, stable_iter N, stable_pairs stiff/all or check N",
           key);
     }
     iarg += 2;
@@ -1363,7 +1379,8 @@ void PairSqueezePowerlaw::write_restart_settings(FILE *fp)
   fwrite(coeff_request.data(), sizeof(char), len, fp);
   fwrite(&given, sizeof(int), 1, fp);
   fwrite(&k, sizeof(int), 1, fp);
-  const int mode[3] = {stable ? 1 : 0, check_every, stable_iter};
+  // stable: 0 no, 1 yes (stable_pairs stiff), 2 yes with stable_pairs all
+  const int mode[3] = {stable ? (stable_all ? 2 : 1) : 0, check_every, stable_iter};
   fwrite(mode, sizeof(int), 3, fp);
   fwrite(&stable_tol, sizeof(double), 1, fp);
 }
@@ -1385,6 +1402,7 @@ void PairSqueezePowerlaw::read_restart_settings(FILE *fp)
   MPI_Bcast(mode, 3, MPI_INT, 0, world);
   MPI_Bcast(&tol, 1, MPI_DOUBLE, 0, world);
   stable = mode[0] != 0;
+  stable_all = mode[0] == 2;
   check_every = mode[1];
   stable_iter = mode[2];
   stable_tol = tol;

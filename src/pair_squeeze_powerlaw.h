@@ -97,6 +97,7 @@ class PairSqueezePowerlaw : public Pair {
   bool stable;
   double stable_tol;            // relative residual of the solve
   int stable_iter;              // Newton iterations per solve
+  bool stable_all;              // stable_pairs all: every pair coupled (default stiff: the split)
   bool implicit_now() const;    // stable yes and dynamics (minimisation: plain forces)
   std::vector<double> accel;    // per atom x 4: non-lubrication acceleration, held flag
   std::vector<double> vstar, mdt, usol, fimpl;    // per atom x 3 (mdt: owned)
@@ -112,7 +113,7 @@ class PairSqueezePowerlaw : public Pair {
   // solver statistics since the last report
   long stat_solves, stat_newton, stat_cg, stat_unconverged, stat_guard;
   int stat_newton_max, warned_unconverged;
-  double stat_residual_max;
+  double stat_residual_max, stat_pairs, stat_coupled;
   double mass_of(int i) const;    // per-atom or per-type mass
 
   // vreg auto in packings: per atom (owned and ghost) the number z of its vreg-auto pairs that

@@ -18,6 +18,14 @@
    systems, matrix-free: every product is a loop over the pairs.
    The lubrication force of pair p is then F_p(V_p(v)): with it the integrator's next drift is v.
 
+   Split (stiff_only, the default). Most pairs of a suspension are not stiff at the step: their
+   damping rate is far below m / dt. Those are stepped explicitly, as the plain mode steps them
+   (F_p at the speed of the last drift), where a bound on their rates makes that step free of
+   overshoot (partition() below); only the others are unknowns of (1), with the explicit forces
+   as loads.
+   The pair loops of Newton and CG then run over the stiff pairs alone, and the stiff clusters,
+   not the whole packing, set the CG iterations. With stiff_only false every pair is coupled.
+
    Properties (exact at the solution, to the solver tolerance in practice):
    - kinetic energy: KE(v) - KE(v*) = -dt sum_p F_p V_p - sum m |u|^2 / 2 <= 0, since F V >= 0:
      lubrication never raises the kinetic energy over what the other forces give;
@@ -132,6 +140,10 @@ struct ImplicitPair {
   double last_speed = 0.0;    // V at the iterate before (n < 1: sign changes)
   double slope = 0.0;         // Newton matrix entry of the pair: capped dF/dV + guard
   double force = 0.0;         // F(V) + guard force: > 0 repulsive; the result
+  // the split (ImplicitSettings::stiff_only)
+  int coupled = 1;    // 1: an unknown of the coupled solve; 0: stepped explicitly, force F(vlast)
+  double vlast = 0.0;    // approach speed of the last drift (u on entry to solve())
+  int pinned = 0;     // 1: kept in the coupled solve (its explicit step broke the gap guard)
 };
 
 struct ImplicitSettings {
@@ -139,6 +151,7 @@ struct ImplicitSettings {
   int max_newton = 50;    // Newton iterations per guard round
   int max_cg = 2000;      // CG iterations per Newton system
   int max_guard = 30;     // guard rounds (multiplier updates)
+  bool stiff_only = true;    // only the pairs that the explicit step cannot take are coupled
 };
 
 struct ImplicitStats {
@@ -146,6 +159,7 @@ struct ImplicitStats {
   double residual = 0.0;
   bool converged = true;
   int guard_violations = 0;    // pairs that still close below half the floor (0 when converged)
+  double pairs = 0.0, coupled_pairs = 0.0;    // all pairs, and those in the coupled solve
 };
 
 // Guard terms of a pair at approach speed V: its force and slope
@@ -252,15 +266,15 @@ struct SerialExec {
      void sum(double *data, int count);      // global sums, in place
    Arrays hold `width` values per atom, owned atoms first (nlocal), then ghosts (nall), in the
    memory Exec's loops run in. mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one.
-   u[3 nall]: on entry the initial guess (held entries 0; ghosts are filled here), on return the
-   solution. pairs[npairs]: the pairs, whose speed, slope and force the solve leaves at the
+   u[3 nall]: on entry the last drift's velocities minus v* (the explicit pairs' speeds and the
+   initial guess; held entries 0; ghosts are filled here), on return the solution. pairs[npairs]: the pairs, whose speed, slope and force the solve leaves at the
    solution.
    Every loop body is a lambda that sees locals only (the solver object stays on the host), so
    the members are public: CUDA's device lambdas may not sit in private member functions. */
 // The solver's work vectors, kept by a caller that solves every step (no allocation per solve)
 template <class Exec> struct ImplicitWorkspace {
-  typename Exec::Vec g, p, r, z, d, q, zero, block, pair_value;
-  typename Exec::IVec first, incidence, cursor;
+  typename Exec::Vec g, p, r, z, d, q, zero, block, pair_value, share, gext;
+  typename Exec::IVec first, incidence, cursor, active;
 };
 
 template <class Exec, class Comm> class ImplicitSolver {
@@ -273,24 +287,165 @@ template <class Exec, class Comm> class ImplicitSolver {
       pairs(pairs_),
       npairs(npairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_), exec(exec_),
       g(work.g), p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), zero(work.zero),
-      block(work.block), pair_value(work.pair_value), first(work.first), incidence(work.incidence),
-      cursor(work.cursor)
+      block(work.block), pair_value(work.pair_value), share(work.share), gext(work.gext),
+      first(work.first), incidence(work.incidence), cursor(work.cursor), active(work.active)
   {
   }
 
   ImplicitStats solve(double *u, const ImplicitSettings &set)
   {
     ImplicitStats st;
-    const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
-    build_incidence();
-    Exec::assign(g, n3, 0.0);
-    Exec::assign(p, n3, 0.0);
-    Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
     const double *m = mdt;
     exec.for_each(3 * nlocal, SQUEEZE_LAMBDA(const int k) {
       if (m[k] == 0.0) u[k] = 0.0;
     });
     comm.forward(u, 3);
+    ImplicitPair *P = pairs;
+    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+      P[k].pinned = 0;
+      P[k].vlast = P[k].vstar + pair_approach(P[k], u);
+    });
+    // a pair whose explicit step would close its gap too far joins the coupled solve, which is
+    // then solved again (from its last solution); a few rounds at most, in practice one
+    for (int attempt = 0;; ++attempt) {
+      partition(set.stiff_only);
+      solve_coupled(u, set, st);
+      if (!set.stiff_only) break;
+      Sums<1> bad;
+      exec.sum(
+          npairs,
+          SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
+            ImplicitPair &q = P[k];
+            if (q.coupled || !(q.v_accept < INFINITY)) return;
+            if (q.vstar + pair_approach(q, u) > q.v_accept) {
+              q.pinned = 1;
+              acc.v[0] += q.weight;
+            }
+          },
+          bad);
+      comm.sum(bad.v, 1);
+      if (bad.v[0] == 0.0) break;
+      if (attempt == 3) {
+        st.guard_violations += static_cast<int>(bad.v[0] + 0.5);
+        break;
+      }
+    }
+    Sums<2> counts;
+    exec.sum(
+        npairs,
+        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
+          acc.v[0] += P[k].weight;
+          acc.v[1] += P[k].coupled ? P[k].weight : 0.0;
+        },
+        counts);
+    comm.sum(counts.v, 2);
+    st.pairs = counts.v[0];
+    st.coupled_pairs = counts.v[1];
+    return st;
+  }
+
+  // The split. A pair whose damping the explicit step takes without overshoot is stepped as the
+  // plain mode steps it: its force is F(V) at the speed V of the last drift (u on entry), and it
+  // enters the coupled problem as a constant load (gext). Its damping rate c_p, the larger of
+  // the secant F / V and the slope dF/dV there, is bounded as in squeeze_pair.h's stop_rate_for,
+  // with the atoms' mass shares s = m / z over all z pairs of the atom: c_p <= mu(s_i, s_j) /
+  // (2 dt) gives dt lambda_max(M^-1 C_explicit) <= 1, so the explicit update (1 - dt M^-1 C)
+  // has no growing or oscillating mode, and it composes with the coupled backward-Euler step
+  // (M + dt C_coupled)^-1 M, a contraction in the kinetic-energy norm, into a contraction. The
+  // speed is the last drift's, not v*'s: F(V*) would bias every quasi-static pair, whose speed
+  // the loads hold, by dt / tau, where the explicit and the backward-Euler step both keep it.
+  // Stiff pairs, pairs the guard must hold (their speed above v_max) and pinned pairs are
+  // coupled. The unknowns stay every atom's; only the pair loops shrink.
+  void partition(bool stiff_only)
+  {
+    ImplicitPair *P = pairs;
+    const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+    Exec::assign(gext, n3, 0.0);
+    Exec::assign(active, static_cast<std::size_t>(npairs), 0);
+    int *A = Exec::data(active);
+    if (!stiff_only) {
+      exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+        P[k].coupled = 1;
+        A[k] = k;
+      });
+      nactive = npairs;
+      build_incidence();
+      return;
+    }
+    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) { A[k] = k; });
+    nactive = npairs;
+    build_incidence();
+    // m / (dt z) per atom: z its pairs, INFINITY for an atom that no degree of freedom moves
+    Exec::assign(share, static_cast<std::size_t>(nall), 0.0);
+    double *Sh = Exec::data(share);
+    const double *m = mdt;
+    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) { Sh[a] = F[a + 1] - F[a]; });
+    comm.reverse(Sh, 1);
+    exec.for_each(nlocal, SQUEEZE_LAMBDA(const int i) {
+      double mi = m[3 * i] > m[3 * i + 1] ? m[3 * i] : m[3 * i + 1];
+      mi = mi > m[3 * i + 2] ? mi : m[3 * i + 2];
+      Sh[i] = mi == 0.0 ? INFINITY : mi / (Sh[i] > 1.0 ? Sh[i] : 1.0);
+    });
+    comm.forward(Sh, 1);
+    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+      ImplicitPair &q = P[k];
+      const double V = q.vlast;
+      const double Fv = damper_force(q.law, V);
+      // the rate at the last drift's speed and at v*'s, the larger: a pair at rest that the
+      // loads set moving is stiff for n > 1 (rate ~ V^(n-1)), one that they stop for n < 1
+      const double rate = fmax_(explicit_rate(q.law, V, Fv),
+                                explicit_rate(q.law, q.vstar, damper_force(q.law, q.vstar)));
+      const double si = Sh[q.i], sj = Sh[q.j];
+      const double mu = !(si < INFINITY) ? sj : (!(sj < INFINITY) ? si : si * sj / (si + sj));
+      const bool explicit_ok =
+          !q.pinned && rate <= 0.5 * mu && !(V > q.v_max) && !(q.vstar > q.v_max);
+      q.coupled = explicit_ok ? 0 : 1;
+      if (explicit_ok) {
+        q.speed = V;
+        q.force = Fv;
+        q.slope = 0.0;
+      }
+    });
+    // their loads, -sum of their forces on each atom (+e on i, -e on j), as the gradient adds
+    double *X = Exec::data(gext);
+    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) {
+      double sum[3] = {0.0, 0.0, 0.0};
+      for (int x = F[a]; x < F[a + 1]; x++) {
+        const ImplicitPair &q = P[I[x] >> 1];
+        if (q.coupled) continue;
+        const double w = (I[x] & 1) ? q.force : -q.force;
+        for (int c = 0; c < 3; c++) sum[c] += w * q.e[c];
+      }
+      for (int c = 0; c < 3; c++) X[3 * a + c] = sum[c];
+    });
+    comm.reverse(X, 3);
+    nactive = exec.scan(npairs, SQUEEZE_LAMBDA(const int k, int &partial, const bool final) {
+      if (!P[k].coupled) return;
+      if (final) A[partial] = k;
+      partial += 1;
+    });
+    build_incidence();
+  }
+
+  // a damper's rate for the explicit step at speed V (force F there): the larger of the secant
+  // F / V (the kinetic-energy bound) and the slope dF/dV (no overshoot about a quasi-static
+  // state; n times the secant for n > 1)
+  static SQUEEZE_FUNCTION double explicit_rate(const DamperLaw &L, double V, double F)
+  {
+    const double s = std::fabs(V), slope = damper_slope(L, V);
+    return s > 0.0 && std::fabs(F) / s > slope ? std::fabs(F) / s : slope;
+  }
+  static SQUEEZE_FUNCTION double fmax_(double a, double b) { return a > b ? a : b; }
+
+  // the Newton iterations with guard rounds over the coupled pairs
+  void solve_coupled(double *u, const ImplicitSettings &set, ImplicitStats &st)
+  {
+    const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+    Exec::assign(g, n3, 0.0);
+    Exec::assign(p, n3, 0.0);
+    Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
+    const int *A = Exec::data(active);
     // the guess or zero, whichever is lower
     {
       Exec::assign(zero, n3, 0.0);
@@ -306,9 +461,9 @@ template <class Exec, class Comm> class ImplicitSolver {
       const ImplicitPair *P = pairs;
       Sums<2> s;
       exec.sum(
-          npairs,
-          SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
-            const ImplicitPair &q = P[k];
+          nactive,
+          SQUEEZE_LAMBDA(const int t, Sums<2> &acc) {
+            const ImplicitPair &q = P[A[t]];
             const double V = q.vstar + pair_approach(q, u);
             acc.v[0] += q.weight * (q.vstar * q.vstar + V * V);
             acc.v[1] += 2.0 * q.weight;
@@ -342,19 +497,20 @@ template <class Exec, class Comm> class ImplicitSolver {
       ImplicitPair *P = pairs;
       Sums<1> viol;
       exec.sum(
-          npairs,
-          SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
-            if (P[k].v_max < INFINITY && P[k].speed > P[k].v_accept) acc.v[0] += 1.0;
+          nactive,
+          SQUEEZE_LAMBDA(const int t, Sums<1> &acc) {
+            const ImplicitPair &q = P[A[t]];
+            if (q.v_max < INFINITY && q.speed > q.v_accept) acc.v[0] += 1.0;
           },
           viol);
       comm.sum(viol.v, 1);
       st.guard_violations = static_cast<int>(viol.v[0]);
       if (st.guard_violations == 0 || round == set.max_guard) break;
-      exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
-        if (P[k].v_max < INFINITY) P[k].lambda = guard_force(P[k], P[k].speed);
+      exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
+        ImplicitPair &q = P[A[t]];
+        if (q.v_max < INFINITY) q.lambda = guard_force(q, q.speed);
       });
     }
-    return st;
   }
 
   ImplicitPair *pairs;
@@ -364,18 +520,23 @@ template <class Exec, class Comm> class ImplicitSolver {
   Exec exec;
   Vec &g, &p, &r, &z, &d, &q, &zero, &block;    // gradient, Newton step, CG vectors, blocks
   Vec &pair_value;                               // per pair: its term of a product
+  Vec &share, &gext;    // the split: m / (dt z) per atom; the explicit pairs' loads per dof
   // per atom (owned and ghost): its pairs, incidence[first[a] .. first[a + 1]), as 2 k where it
-  // is pair k's i and 2 k + 1 where it is its j and the pair adds to j (to_j), in pair order
-  IVec &first, &incidence, &cursor;
+  // is pair k's i and 2 k + 1 where it is its j and the pair adds to j (to_j), in pair order;
+  // active[0 .. nactive): the coupled pairs, whose loops these are
+  IVec &first, &incidence, &cursor, &active;
+  int nactive = 0;
 
   void build_incidence()
   {
     Exec::assign(first, static_cast<std::size_t>(nall) + 1, 0);
-    Exec::assign(incidence, 2 * static_cast<std::size_t>(npairs), 0);
+    Exec::assign(incidence, 2 * static_cast<std::size_t>(nactive), 0);
     int *F = Exec::data(first), *I = Exec::data(incidence);
+    const int *A = Exec::data(active);
     const ImplicitPair *P = pairs;
     const int n = nall;
-    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+    exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
+      const int k = A[t];
       Exec::fetch_add(F[P[k].i], 1);
       if (P[k].to_j) Exec::fetch_add(F[P[k].j], 1);
     });
@@ -390,7 +551,8 @@ template <class Exec, class Comm> class ImplicitSolver {
     // fill (C: entries so far per atom), then sort each list
     Exec::assign(cursor, static_cast<std::size_t>(nall), 0);
     int *C = Exec::data(cursor);
-    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+    exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
+      const int k = A[t];
       I[F[P[k].i] + Exec::fetch_add(C[P[k].i], 1)] = 2 * k;
       if (P[k].to_j) I[F[P[k].j] + Exec::fetch_add(C[P[k].j], 1)] = 2 * k + 1;
     });
@@ -425,8 +587,9 @@ template <class Exec, class Comm> class ImplicitSolver {
     // 1e-3 of the RMS approach speed of all pairs times the residual.
     const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
     const bool far = last_residual > 1e-2;
-    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
-      ImplicitPair &q = P[k];
+    const int *A = Exec::data(active);
+    exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
+      ImplicitPair &q = P[A[t]];
       const double V = q.vstar + pair_approach(q, u);
       q.speed = V;
       q.force = damper_force(q.law, V) + guard_force(q, V);
@@ -456,7 +619,7 @@ template <class Exec, class Comm> class ImplicitSolver {
       for (int c = 0; c < 3; c++) G[3 * a + c] = sum[c];
     });
     comm.reverse(G, 3);
-    const double *m = mdt;
+    const double *m = mdt, *X = Exec::data(gext);
     Sums<3> norms;    // |g|^2, |m u / dt|^2, |pair forces|^2
     exec.sum(
         3 * nlocal,
@@ -466,9 +629,10 @@ template <class Exec, class Comm> class ImplicitSolver {
             return;
           }
           const double inertia = m[k] * u[k];
+          const double pair_forces = G[k] + X[k];
           acc.v[1] += inertia * inertia;
-          acc.v[2] += G[k] * G[k];
-          G[k] += inertia;
+          acc.v[2] += pair_forces * pair_forces;
+          G[k] = pair_forces + inertia;
           acc.v[0] += G[k] * G[k];
         },
         norms);
@@ -483,7 +647,9 @@ template <class Exec, class Comm> class ImplicitSolver {
     const ImplicitPair *P = pairs;
     const double *m = mdt;
     double *S = Exec::data(pair_value);
-    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
+    const int *A = Exec::data(active);
+    exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
+      const int k = A[t];
       S[k] = -P[k].slope * pair_approach(P[k], w);    // slope * (w_i - w_j) . e
     });
     const int *F = Exec::data(first), *I = Exec::data(incidence);
@@ -630,12 +796,13 @@ template <class Exec, class Comm> class ImplicitSolver {
   void line_values(const double *u, const double *w, double alpha, double &phi, double &dphi)
   {
     const ImplicitPair *P = pairs;
-    const double *m = mdt;
+    const double *m = mdt, *X = Exec::data(gext);
+    const int *A = Exec::data(active);
     Sums<2> sp, sd;
     exec.sum(
-        npairs,
-        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
-          const ImplicitPair &qq = P[k];
+        nactive,
+        SQUEEZE_LAMBDA(const int t, Sums<2> &acc) {
+          const ImplicitPair &qq = P[A[t]];
           const double dV = pair_approach(qq, w);
           const double V = qq.vstar + pair_approach(qq, u) + alpha * dV;
           const double F = damper_force(qq.law, V);
@@ -649,8 +816,8 @@ template <class Exec, class Comm> class ImplicitSolver {
         SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
           if (m[k] == 0.0) return;
           const double uk = u[k] + alpha * w[k];
-          acc.v[0] += 0.5 * m[k] * uk * uk;
-          acc.v[1] += m[k] * uk * w[k];
+          acc.v[0] += (0.5 * m[k] * uk + X[k]) * uk;    // with the explicit pairs' loads
+          acc.v[1] += (m[k] * uk + X[k]) * w[k];
         },
         sd);
     double s[2] = {sp.v[0] + sd.v[0], sp.v[1] + sd.v[1]};

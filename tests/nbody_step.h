@@ -20,9 +20,11 @@ struct SerialComm {
 
 // Lubrication forces (3 per sphere) of one implicit step at s.x, with s.v the velocity of the
 // last drift and the loads the other forces; stats of the solve in *st
+// (and the solved pairs in *pairs_out)
 inline std::vector<double> implicit_forces(const Spheres &s, double dt,
                                            const squeeze::ImplicitSettings &set,
-                                           squeeze::ImplicitStats *st = nullptr)
+                                           squeeze::ImplicitStats *st = nullptr,
+                                           std::vector<squeeze::ImplicitPair> *pairs_out = nullptr)
 {
   const int N = s.count();
   std::vector<double> vstar(3 * N), mdt(3 * N), u(3 * N);
@@ -62,6 +64,7 @@ inline std::vector<double> implicit_forces(const Spheres &s, double dt,
       pairs.data(), static_cast<int>(pairs.size()), N, N, mdt.data(), comm, work);
   const auto stats = solver.solve(u.data(), set);
   if (st) *st = stats;
+  if (pairs_out) *pairs_out = pairs;
   std::vector<double> f(3 * N, 0.0);
   for (const auto &p : pairs)
     for (int c = 0; c < 3; c++) {

@@ -74,6 +74,7 @@ TEST(ImplicitSolve, OptimalityEnergyMomentum)
       for (auto &v : s.v) v = 0.1 * U(rng);
       ImplicitSettings set;
       set.tol = 1e-12;
+      set.stiff_only = false;    // the backward-Euler step of every pair
       ImplicitStats st;
       const auto f = squeeze_test::implicit_forces(s, dt, set, &st);
       ASSERT_TRUE(st.converged) << "residual " << st.residual;
@@ -101,6 +102,93 @@ TEST(ImplicitSolve, OptimalityEnergyMomentum)
       std::printf("cluster n=%.1f dt=%g: newton %d cg %d residual %.2e\n", n, dt, st.newton, st.cg,
                   st.residual);
     }
+}
+
+TEST(ImplicitSolve, SplitStepsOnlyTheSoftPairsExplicitly)
+{
+  // the 19-sphere cluster with face pairs (gaps near 0.1) and edge pairs (gaps near 0.56); at
+  // dt = 1e-3 only the face pairs are too stiff for the explicit step (n = 1). The split's
+  // solution: explicit pairs carry F at the last drift's speed and meet the rate bound, coupled
+  // pairs carry F at the new velocities; without loads the step never raises the kinetic
+  // energy.
+  int mixed = 0;
+  for (double n : {0.5, 1.0, 1.5})
+    for (double dt : {1e-3, 1e-2})
+      for (bool loaded : {true, false}) {
+        Spheres s = squeeze_test::make_cluster(0.1, 1.0, n, 0.5, 7);
+        s.form = octave_form(n);
+        s.gapcut = 0.6;
+        if (!loaded) std::fill(s.load.begin(), s.load.end(), 0.0);
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> U(-1, 1);
+        for (auto &v : s.v) v = 0.1 * U(rng);
+        ImplicitSettings set;
+        set.tol = 1e-12;
+        ImplicitStats st;
+        std::vector<squeeze::ImplicitPair> pairs;
+        const auto f = squeeze_test::implicit_forces(s, dt, set, &st, &pairs);
+        ASSERT_TRUE(st.converged) << "residual " << st.residual;
+        const int N = s.count();
+        std::vector<double> vstar(s.v), vnew(s.v), z(N, 0.0);
+        for (int i = 0; i < N; i++)
+          for (int c = 0; c < 3; c++) {
+            vstar[3 * i + c] += dt * s.load[3 * i + c] / s.mass[i];
+            vnew[3 * i + c] = vstar[3 * i + c] + dt * f[3 * i + c] / s.mass[i];
+          }
+        for (const auto &p : pairs) z[p.i] += 1, z[p.j] += 1;
+        int coupled = 0;
+        double err = 0, scale = 0;
+        for (const auto &p : pairs) {
+          double Vlast = 0, Vnew = 0;
+          for (int c = 0; c < 3; c++) {
+            Vlast -= (s.v[3 * p.i + c] - s.v[3 * p.j + c]) * p.e[c];
+            Vnew -= (vnew[3 * p.i + c] - vnew[3 * p.j + c]) * p.e[c];
+          }
+          // the pair's power law at its frozen gap, typed out: A |V|^n, sign of V
+          const double want_at = [&](double V) {
+            return (V > 0 ? 1 : -1) * p.law.A * std::pow(std::fabs(V), n);
+          }(p.coupled ? Vnew : Vlast);
+          err = std::fmax(err, std::fabs(p.force - want_at));
+          scale = std::fmax(scale, std::fabs(want_at));
+          coupled += p.coupled;
+          if (!p.coupled) {
+            const double si = s.mass[p.i] / z[p.i], sj = s.mass[p.j] / z[p.j];
+            // the larger of secant and slope: n times the secant for n > 1
+            EXPECT_LE(std::fmax(1.0, n) * std::fabs(p.force / Vlast) * dt,
+                      0.5 * si * sj / (si + sj) * (1 + 1e-12));
+          }
+        }
+        EXPECT_LE(err, 1e-9 * scale) << "n=" << n << " dt=" << dt;
+        EXPECT_DOUBLE_EQ(st.pairs, static_cast<double>(pairs.size()));
+        EXPECT_DOUBLE_EQ(st.coupled_pairs, static_cast<double>(coupled));
+        if (!loaded) EXPECT_LE(kinetic(s, vnew), kinetic(s, s.v)) << "n=" << n << " dt=" << dt;
+        double mom[3] = {0, 0, 0}, fmax = 0;
+        for (int i = 0; i < N; i++)
+          for (int c = 0; c < 3; c++) {
+            mom[c] += f[3 * i + c];
+            fmax = std::fmax(fmax, std::fabs(f[3 * i + c]));
+          }
+        for (double m : mom) EXPECT_LE(std::fabs(m), 64 * 2.2e-16 * fmax * N);
+        if (coupled > 0 && coupled < static_cast<int>(pairs.size())) ++mixed;
+        if (n == 1.0 && dt == 1e-3) {
+          EXPECT_GT(coupled, 0);
+          EXPECT_LT(coupled, static_cast<int>(pairs.size()));
+        }
+        // against every pair coupled: the same step to first order in dt / tau of the soft pairs
+        set.stiff_only = false;
+        const auto f_all = squeeze_test::implicit_forces(s, dt, set);
+        double diff = 0, fscale = 0;
+        for (int k = 0; k < 3 * N; k++) {
+          diff = std::fmax(diff, std::fabs(f[k] - f_all[k]));
+          fscale = std::fmax(fscale, std::fabs(f_all[k]));
+        }
+        std::printf("cluster n=%.1f dt=%g %s: %d of %zu pairs coupled, newton %d cg %d, forces "
+                    "differ from all coupled by %.2e of %.3g\n",
+                    n, dt, loaded ? "loaded" : "free", coupled, pairs.size(), st.newton, st.cg,
+                    diff, fscale);
+        EXPECT_LE(diff, 0.1 * fscale);
+      }
+  EXPECT_GT(mixed, 0);
 }
 
 TEST(ImplicitSolve, HeldSphereIsNotMovedAndGuardKeepsTheGap)
@@ -147,19 +235,23 @@ TEST(ImplicitTrajectory, ThreeSphereChainAgainstRK4)
       Spheres probe = ref;
       probe.accelerations(probe.x, probe.v, a, &tau);
     }
-    for (double ratio : {0.1, 1.0, 10.0}) {
-      const double dt = ratio * tau;
-      const long steps = std::lround(T / dt);
-      squeeze_test::VerletImplicit run(s, T / steps, ImplicitSettings());
-      run.run(steps);
-      const auto got = run.s.gaps(pairs);
-      double err = 0;
-      for (std::size_t k = 0; k < got.size(); k++)
-        err = std::fmax(err, std::fabs(got[k] - want[k]));
-      std::printf("chain3 n=%.1f dt/tau=%g (tau %.3g): gap error %.2e (gaps %.4f %.4f)\n", n, ratio,
-                  tau, err, got[0], got[1]);
-      EXPECT_TRUE(run.converged);
-      EXPECT_LE(err, 0.02 * ratio + 1e-4) << "n=" << n << " dt/tau=" << ratio;
-    }
+    for (double ratio : {0.1, 1.0, 10.0})
+      for (bool stiff_only : {true, false}) {
+        const double dt = ratio * tau;
+        const long steps = std::lround(T / dt);
+        ImplicitSettings set;
+        set.stiff_only = stiff_only;
+        squeeze_test::VerletImplicit run(s, T / steps, set);
+        run.run(steps);
+        const auto got = run.s.gaps(pairs);
+        double err = 0;
+        for (std::size_t k = 0; k < got.size(); k++)
+          err = std::fmax(err, std::fabs(got[k] - want[k]));
+        std::printf("chain3 n=%.1f dt/tau=%g (tau %.3g), %s: gap error %.2e (gaps %.4f %.4f)\n", n,
+                    ratio, tau, stiff_only ? "stiff pairs coupled" : "all pairs coupled", err,
+                    got[0], got[1]);
+        EXPECT_TRUE(run.converged);
+        EXPECT_LE(err, 0.02 * ratio + 1e-4) << "n=" << n << " dt/tau=" << ratio;
+      }
   }
 }

@@ -411,6 +411,10 @@ TEST(Errors, StableMode)
   EXPECT_THAT(
       error_of(SPHERES, {"pair_style squeeze/powerlaw stable yes stable_iter 0"}),
       HasSubstr("pair_style squeeze/powerlaw: stable_iter must be >= 1 Newton iterations, got 0"));
+  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw stable yes stable_pairs some"}),
+              HasSubstr("pair_style squeeze/powerlaw: stable_pairs must be stiff"));
+  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw stable yes stable_pairs some"}),
+              HasSubstr("or all, got some"));
   auto setup = SPHERES;
   setup.push_back("pair_style squeeze/powerlaw stable yes");
   setup.push_back("pair_coeff * * 1 0.5 0.3");

@@ -679,6 +679,7 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::stable_s
   squeeze::ImplicitSettings set;
   set.tol = stable_tol;
   set.max_newton = stable_iter;
+  set.stiff_only = !stable_all;
   record_solve(solver.solve(d_usol.data(), set));
   implicit_forces_kk(vflag);
 }
