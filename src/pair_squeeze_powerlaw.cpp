@@ -74,7 +74,7 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
   pvector[0] = INFINITY;
   pvector[1] = 0.0;
   comm_forward = 4;    // stable mode: accelerations and held flags, solver vectors
-  comm_reverse = 6;    // stable mode: solver vectors, preconditioner blocks
+  comm_reverse = 8;    // stable mode: solver vectors, preconditioner blocks, split level sums
   single_enable = 1;
   restartinfo = 1;
   writedata = 1;

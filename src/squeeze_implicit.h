@@ -143,14 +143,14 @@ struct ImplicitPair {
   // the split (ImplicitSettings::stiff_only)
   int coupled = 1;    // 1: an unknown of the coupled solve; 0: stepped explicitly, force F(vlast)
   double vlast = 0.0;    // approach speed of the last drift (u on entry to solve())
-  int pinned = 0;     // 1: kept in the coupled solve (its explicit step broke the gap guard)
+  int pinned = 0;        // 1: kept in the coupled solve (its explicit step broke the gap guard)
 };
 
 struct ImplicitSettings {
-  double tol = 1e-10;     // relative residual |grad Phi| / (|m u / dt| + |sum of pair forces|)
-  int max_newton = 50;    // Newton iterations per guard round
-  int max_cg = 2000;      // CG iterations per Newton system
-  int max_guard = 30;     // guard rounds (multiplier updates)
+  double tol = 1e-10;        // relative residual |grad Phi| / (|m u / dt| + |sum of pair forces|)
+  int max_newton = 50;       // Newton iterations per guard round
+  int max_cg = 2000;         // CG iterations per Newton system
+  int max_guard = 30;        // guard rounds (multiplier updates)
   bool stiff_only = true;    // only the pairs that the explicit step cannot take are coupled
 };
 
@@ -267,13 +267,14 @@ struct SerialExec {
    Arrays hold `width` values per atom, owned atoms first (nlocal), then ghosts (nall), in the
    memory Exec's loops run in. mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one.
    u[3 nall]: on entry the last drift's velocities minus v* (the explicit pairs' speeds and the
-   initial guess; held entries 0; ghosts are filled here), on return the solution. pairs[npairs]: the pairs, whose speed, slope and force the solve leaves at the
-   solution.
+   initial guess; held entries 0; ghosts are filled here), on return the solution.
+   pairs[npairs]: the pairs, whose speed, slope and force the solve leaves at the solution.
+   Widths: up to 3 forward and SPLIT_LEVELS (8) reverse.
    Every loop body is a lambda that sees locals only (the solver object stays on the host), so
    the members are public: CUDA's device lambdas may not sit in private member functions. */
 // The solver's work vectors, kept by a caller that solves every step (no allocation per solve)
 template <class Exec> struct ImplicitWorkspace {
-  typename Exec::Vec g, p, r, z, d, q, zero, block, pair_value, share, gext;
+  typename Exec::Vec g, p, r, z, d, q, zero, block, pair_value, share, gext, levels;
   typename Exec::IVec first, incidence, cursor, active;
 };
 
@@ -285,9 +286,9 @@ template <class Exec, class Comm> class ImplicitSolver {
   ImplicitSolver(ImplicitPair *pairs_, int npairs_, int nlocal_, int nall_, const double *mdt_,
                  Comm &comm_, ImplicitWorkspace<Exec> &work, const Exec &exec_ = Exec()) :
       pairs(pairs_),
-      npairs(npairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_), exec(exec_),
-      g(work.g), p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), zero(work.zero),
-      block(work.block), pair_value(work.pair_value), share(work.share), gext(work.gext),
+      npairs(npairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_), exec(exec_), g(work.g),
+      p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), zero(work.zero), block(work.block),
+      pair_value(work.pair_value), share(work.share), gext(work.gext), levels(work.levels),
       first(work.first), incidence(work.incidence), cursor(work.cursor), active(work.active)
   {
   }
@@ -296,15 +297,17 @@ template <class Exec, class Comm> class ImplicitSolver {
   {
     ImplicitStats st;
     const double *m = mdt;
-    exec.for_each(3 * nlocal, SQUEEZE_LAMBDA(const int k) {
-      if (m[k] == 0.0) u[k] = 0.0;
-    });
+    exec.for_each(
+        3 * nlocal, SQUEEZE_LAMBDA(const int k) {
+          if (m[k] == 0.0) u[k] = 0.0;
+        });
     comm.forward(u, 3);
     ImplicitPair *P = pairs;
-    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
-      P[k].pinned = 0;
-      P[k].vlast = P[k].vstar + pair_approach(P[k], u);
-    });
+    exec.for_each(
+        npairs, SQUEEZE_LAMBDA(const int k) {
+          P[k].pinned = 0;
+          P[k].vlast = P[k].vstar + pair_approach(P[k], u);
+        });
     // a pair whose explicit step would close its gap too far joins the coupled solve, which is
     // then solved again (from its last solution); a few rounds at most, in practice one
     for (int attempt = 0;; ++attempt) {
@@ -346,16 +349,25 @@ template <class Exec, class Comm> class ImplicitSolver {
 
   // The split. A pair whose damping the explicit step takes without overshoot is stepped as the
   // plain mode steps it: its force is F(V) at the speed V of the last drift (u on entry), and it
-  // enters the coupled problem as a constant load (gext). Its damping rate c_p, the larger of
-  // the secant F / V and the slope dF/dV there, is bounded as in squeeze_pair.h's stop_rate_for,
-  // with the atoms' mass shares s = m / z over all z pairs of the atom: c_p <= mu(s_i, s_j) /
-  // (2 dt) gives dt lambda_max(M^-1 C_explicit) <= 1, so the explicit update (1 - dt M^-1 C)
-  // has no growing or oscillating mode, and it composes with the coupled backward-Euler step
-  // (M + dt C_coupled)^-1 M, a contraction in the kinetic-energy norm, into a contraction. The
-  // speed is the last drift's, not v*'s: F(V*) would bias every quasi-static pair, whose speed
-  // the loads hold, by dt / tau, where the explicit and the backward-Euler step both keep it.
-  // Stiff pairs, pairs the guard must hold (their speed above v_max) and pinned pairs are
-  // coupled. The unknowns stay every atom's; only the pair loops shrink.
+  // enters the coupled problem as a constant load (gext). With c_p its damping rate (below),
+  // the explicit pairs E together have
+  //   lambda_max(M^-1 C_E) <= 2 max_i sum_{p in E at i} c_p / m_i      (a a^T <= 2 (e e^T)_i + 2 (e e^T)_j)
+  // so each atom's explicit pairs may spend a budget B_i = m_i / (2 dt): then dt lambda_max <= 1,
+  // the explicit update (1 - dt M^-1 C_E) has no growing or oscillating mode, and it composes
+  // with the coupled backward-Euler step (M + dt C_coupled)^-1 M, a contraction in the
+  // kinetic-energy norm, into a contraction. An atom spends its budget on its softest pairs: it
+  // admits the pairs below the largest threshold B_i 2^-l (l < SPLIT_LEVELS) whose rates sum
+  // to at most B_i; a pair is explicit where both atoms admit it (ghosts: their owner's sums,
+  // by reverse and forward communication). The rate is the larger of the secant F / V (the
+  // kinetic-energy bound) and the slope dF/dV (no overshoot about a quasi-static state), at
+  // the last drift's speed and at v*'s: a pair at rest that the loads set moving is stiff for
+  // n > 1, one that they stop for n < 1. The speed of the force is the last drift's, not v*'s:
+  // F(V*) would bias every quasi-static pair, whose speed the loads hold, by dt / tau, where the
+  // explicit and the backward-Euler step both keep it. Pairs the guard must hold (speed above
+  // v_max) and pinned pairs are coupled. The unknowns stay every atom's; only the pair loops
+  // shrink.
+  static constexpr int SPLIT_LEVELS = 8;
+
   void partition(bool stiff_only)
   {
     ImplicitPair *P = pairs;
@@ -363,78 +375,99 @@ template <class Exec, class Comm> class ImplicitSolver {
     Exec::assign(gext, n3, 0.0);
     Exec::assign(active, static_cast<std::size_t>(npairs), 0);
     int *A = Exec::data(active);
-    if (!stiff_only) {
-      exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
-        P[k].coupled = 1;
-        A[k] = k;
-      });
-      nactive = npairs;
-      build_incidence();
-      return;
-    }
-    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) { A[k] = k; });
+    exec.for_each(
+        npairs, SQUEEZE_LAMBDA(const int k) {
+          P[k].coupled = 1;
+          A[k] = k;
+        });
     nactive = npairs;
     build_incidence();
-    // m / (dt z) per atom: z its pairs, INFINITY for an atom that no degree of freedom moves
+    if (!stiff_only) return;
+    // the pairs' rates, and the budget m / (2 dt) per atom (INFINITY: no degree of freedom free)
+    Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
     Exec::assign(share, static_cast<std::size_t>(nall), 0.0);
-    double *Sh = Exec::data(share);
+    Exec::assign(levels, SPLIT_LEVELS * static_cast<std::size_t>(nall), 0.0);
+    double *Rt = Exec::data(pair_value), *Bu = Exec::data(share), *Lv = Exec::data(levels);
     const double *m = mdt;
+    exec.for_each(
+        npairs, SQUEEZE_LAMBDA(const int k) {
+          const ImplicitPair &q = P[k];
+          Rt[k] = fmax_(explicit_rate(q.law, q.vlast), explicit_rate(q.law, q.vstar));
+        });
+    exec.for_each(
+        nlocal, SQUEEZE_LAMBDA(const int i) {
+          const double mi = fmax_(fmax_(m[3 * i], m[3 * i + 1]), m[3 * i + 2]);
+          Bu[i] = mi == 0.0 ? INFINITY : 0.5 * mi;
+        });
+    comm.forward(Bu, 1);
+    // per atom and level: the sum of its pairs' rates at or below B 2^-l
     const int *F = Exec::data(first), *I = Exec::data(incidence);
-    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) { Sh[a] = F[a + 1] - F[a]; });
-    comm.reverse(Sh, 1);
-    exec.for_each(nlocal, SQUEEZE_LAMBDA(const int i) {
-      double mi = m[3 * i] > m[3 * i + 1] ? m[3 * i] : m[3 * i + 1];
-      mi = mi > m[3 * i + 2] ? mi : m[3 * i + 2];
-      Sh[i] = mi == 0.0 ? INFINITY : mi / (Sh[i] > 1.0 ? Sh[i] : 1.0);
-    });
-    comm.forward(Sh, 1);
-    exec.for_each(npairs, SQUEEZE_LAMBDA(const int k) {
-      ImplicitPair &q = P[k];
-      const double V = q.vlast;
-      const double Fv = damper_force(q.law, V);
-      // the rate at the last drift's speed and at v*'s, the larger: a pair at rest that the
-      // loads set moving is stiff for n > 1 (rate ~ V^(n-1)), one that they stop for n < 1
-      const double rate = fmax_(explicit_rate(q.law, V, Fv),
-                                explicit_rate(q.law, q.vstar, damper_force(q.law, q.vstar)));
-      const double si = Sh[q.i], sj = Sh[q.j];
-      const double mu = !(si < INFINITY) ? sj : (!(sj < INFINITY) ? si : si * sj / (si + sj));
-      const bool explicit_ok =
-          !q.pinned && rate <= 0.5 * mu && !(V > q.v_max) && !(q.vstar > q.v_max);
-      q.coupled = explicit_ok ? 0 : 1;
-      if (explicit_ok) {
-        q.speed = V;
-        q.force = Fv;
-        q.slope = 0.0;
-      }
-    });
+    exec.for_each(
+        nall, SQUEEZE_LAMBDA(const int a) {
+          double sum[SPLIT_LEVELS];
+          for (int l = 0; l < SPLIT_LEVELS; l++) sum[l] = 0.0;
+          for (int x = F[a]; x < F[a + 1]; x++) {
+            const double c = Rt[I[x] >> 1];
+            double threshold = Bu[a];
+            for (int l = 0; l < SPLIT_LEVELS && c <= threshold; l++, threshold *= 0.5) sum[l] += c;
+          }
+          for (int l = 0; l < SPLIT_LEVELS; l++) Lv[SPLIT_LEVELS * a + l] = sum[l];
+        });
+    comm.reverse(Lv, SPLIT_LEVELS);
+    // each owned atom's threshold, the largest whose sum fits its budget (0: none), to its ghosts
+    exec.for_each(
+        nlocal, SQUEEZE_LAMBDA(const int i) {
+          const double budget = Bu[i];
+          double threshold = 0.0, level = budget;
+          if (!(budget < INFINITY)) threshold = INFINITY;
+          for (int l = 0; l < SPLIT_LEVELS && threshold == 0.0; l++, level *= 0.5)
+            if (Lv[SPLIT_LEVELS * i + l] <= budget) threshold = level;
+          Bu[i] = threshold;
+        });
+    comm.forward(Bu, 1);
+    exec.for_each(
+        npairs, SQUEEZE_LAMBDA(const int k) {
+          ImplicitPair &q = P[k];
+          const double V = q.vlast;
+          const bool explicit_ok = !q.pinned && Rt[k] <= Bu[q.i] && Rt[k] <= Bu[q.j] &&
+              !(V > q.v_max) && !(q.vstar > q.v_max);
+          q.coupled = explicit_ok ? 0 : 1;
+          if (explicit_ok) {
+            q.speed = V;
+            q.force = damper_force(q.law, V);
+            q.slope = 0.0;
+          }
+        });
     // their loads, -sum of their forces on each atom (+e on i, -e on j), as the gradient adds
     double *X = Exec::data(gext);
-    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) {
-      double sum[3] = {0.0, 0.0, 0.0};
-      for (int x = F[a]; x < F[a + 1]; x++) {
-        const ImplicitPair &q = P[I[x] >> 1];
-        if (q.coupled) continue;
-        const double w = (I[x] & 1) ? q.force : -q.force;
-        for (int c = 0; c < 3; c++) sum[c] += w * q.e[c];
-      }
-      for (int c = 0; c < 3; c++) X[3 * a + c] = sum[c];
-    });
+    exec.for_each(
+        nall, SQUEEZE_LAMBDA(const int a) {
+          double sum[3] = {0.0, 0.0, 0.0};
+          for (int x = F[a]; x < F[a + 1]; x++) {
+            const ImplicitPair &q = P[I[x] >> 1];
+            if (q.coupled) continue;
+            const double w = (I[x] & 1) ? q.force : -q.force;
+            for (int c = 0; c < 3; c++) sum[c] += w * q.e[c];
+          }
+          for (int c = 0; c < 3; c++) X[3 * a + c] = sum[c];
+        });
     comm.reverse(X, 3);
-    nactive = exec.scan(npairs, SQUEEZE_LAMBDA(const int k, int &partial, const bool final) {
-      if (!P[k].coupled) return;
-      if (final) A[partial] = k;
-      partial += 1;
-    });
+    nactive = exec.scan(
+        npairs, SQUEEZE_LAMBDA(const int k, int &partial, const bool final) {
+          if (!P[k].coupled) return;
+          if (final) A[partial] = k;
+          partial += 1;
+        });
     build_incidence();
   }
 
-  // a damper's rate for the explicit step at speed V (force F there): the larger of the secant
-  // F / V (the kinetic-energy bound) and the slope dF/dV (no overshoot about a quasi-static
-  // state; n times the secant for n > 1)
-  static SQUEEZE_FUNCTION double explicit_rate(const DamperLaw &L, double V, double F)
+  // a damper's rate for the explicit step at speed V: the larger of the secant F / V and the
+  // slope dF/dV (n times the secant for n > 1; the slope at V = 0)
+  static SQUEEZE_FUNCTION double explicit_rate(const DamperLaw &L, double V)
   {
     const double s = std::fabs(V), slope = damper_slope(L, V);
-    return s > 0.0 && std::fabs(F) / s > slope ? std::fabs(F) / s : slope;
+    const double secant = s > 0.0 ? std::fabs(damper_force(L, V)) / s : slope;
+    return secant > slope ? secant : slope;
   }
   static SQUEEZE_FUNCTION double fmax_(double a, double b) { return a > b ? a : b; }
 
@@ -454,7 +487,8 @@ template <class Exec, class Comm> class ImplicitSolver {
       line_values(u, z0, 0.0, phi_guess, d_guess);
       line_values(z0, z0, 0.0, phi_zero, d_zero);
       if (phi_zero < phi_guess)
-        exec.for_each(static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] = 0.0; });
+        exec.for_each(
+            static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] = 0.0; });
     }
     // speed scale of the scene: RMS over the pairs of the approach speeds that v* and u give
     {
@@ -489,7 +523,8 @@ template <class Exec, class Comm> class ImplicitSolver {
         double *pd = Exec::data(p);
         comm.forward(pd, 3);
         const double alpha = line_search(u);
-        exec.for_each(static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] += alpha * pd[k]; });
+        exec.for_each(
+            static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] += alpha * pd[k]; });
       }
       if (!done) st.residual = gradient(u);
       st.converged = st.residual <= set.tol;
@@ -506,10 +541,11 @@ template <class Exec, class Comm> class ImplicitSolver {
       comm.sum(viol.v, 1);
       st.guard_violations = static_cast<int>(viol.v[0]);
       if (st.guard_violations == 0 || round == set.max_guard) break;
-      exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
-        ImplicitPair &q = P[A[t]];
-        if (q.v_max < INFINITY) q.lambda = guard_force(q, q.speed);
-      });
+      exec.for_each(
+          nactive, SQUEEZE_LAMBDA(const int t) {
+            ImplicitPair &q = P[A[t]];
+            if (q.v_max < INFINITY) q.lambda = guard_force(q, q.speed);
+          });
     }
   }
 
@@ -519,8 +555,8 @@ template <class Exec, class Comm> class ImplicitSolver {
   Comm &comm;
   Exec exec;
   Vec &g, &p, &r, &z, &d, &q, &zero, &block;    // gradient, Newton step, CG vectors, blocks
-  Vec &pair_value;                               // per pair: its term of a product
-  Vec &share, &gext;    // the split: m / (dt z) per atom; the explicit pairs' loads per dof
+  Vec &pair_value;                              // per pair: its term of a product
+  Vec &share, &gext, &levels;    // the split: budgets, explicit pairs' loads, level sums
   // per atom (owned and ghost): its pairs, incidence[first[a] .. first[a + 1]), as 2 k where it
   // is pair k's i and 2 k + 1 where it is its j and the pair adds to j (to_j), in pair order;
   // active[0 .. nactive): the coupled pairs, whose loops these are
@@ -535,39 +571,43 @@ template <class Exec, class Comm> class ImplicitSolver {
     const int *A = Exec::data(active);
     const ImplicitPair *P = pairs;
     const int n = nall;
-    exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
-      const int k = A[t];
-      Exec::fetch_add(F[P[k].i], 1);
-      if (P[k].to_j) Exec::fetch_add(F[P[k].j], 1);
-    });
-    exec.scan(n, SQUEEZE_LAMBDA(const int a, int &partial, const bool final) {
-      const int count = F[a];
-      if (final) {
-        F[a] = partial;
-        if (a == n - 1) F[n] = partial + count;
-      }
-      partial += count;
-    });
+    exec.for_each(
+        nactive, SQUEEZE_LAMBDA(const int t) {
+          const int k = A[t];
+          Exec::fetch_add(F[P[k].i], 1);
+          if (P[k].to_j) Exec::fetch_add(F[P[k].j], 1);
+        });
+    exec.scan(
+        n, SQUEEZE_LAMBDA(const int a, int &partial, const bool final) {
+          const int count = F[a];
+          if (final) {
+            F[a] = partial;
+            if (a == n - 1) F[n] = partial + count;
+          }
+          partial += count;
+        });
     // fill (C: entries so far per atom), then sort each list
     Exec::assign(cursor, static_cast<std::size_t>(nall), 0);
     int *C = Exec::data(cursor);
-    exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
-      const int k = A[t];
-      I[F[P[k].i] + Exec::fetch_add(C[P[k].i], 1)] = 2 * k;
-      if (P[k].to_j) I[F[P[k].j] + Exec::fetch_add(C[P[k].j], 1)] = 2 * k + 1;
-    });
-    exec.for_each(n, SQUEEZE_LAMBDA(const int a) {
-      // insertion sort: the gathers add in pair order, whatever order the fill ran in
-      for (int x = F[a] + 1; x < F[a + 1]; x++) {
-        const int e = I[x];
-        int y = x - 1;
-        while (y >= F[a] && I[y] > e) {
-          I[y + 1] = I[y];
-          --y;
-        }
-        I[y + 1] = e;
-      }
-    });
+    exec.for_each(
+        nactive, SQUEEZE_LAMBDA(const int t) {
+          const int k = A[t];
+          I[F[P[k].i] + Exec::fetch_add(C[P[k].i], 1)] = 2 * k;
+          if (P[k].to_j) I[F[P[k].j] + Exec::fetch_add(C[P[k].j], 1)] = 2 * k + 1;
+        });
+    exec.for_each(
+        n, SQUEEZE_LAMBDA(const int a) {
+          // insertion sort: the gathers add in pair order, whatever order the fill ran in
+          for (int x = F[a] + 1; x < F[a + 1]; x++) {
+            const int e = I[x];
+            int y = x - 1;
+            while (y >= F[a] && I[y] > e) {
+              I[y + 1] = I[y];
+              --y;
+            }
+            I[y + 1] = e;
+          }
+        });
   }
   double speed_floor = 0.0;      // n < 1: the Newton matrix takes dF/dV at no lower speed (times
   double last_residual = 1.0;    // the relative residual of the last iterate)
@@ -588,36 +628,38 @@ template <class Exec, class Comm> class ImplicitSolver {
     const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
     const bool far = last_residual > 1e-2;
     const int *A = Exec::data(active);
-    exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
-      ImplicitPair &q = P[A[t]];
-      const double V = q.vstar + pair_approach(q, u);
-      q.speed = V;
-      q.force = damper_force(q.law, V) + guard_force(q, V);
-      const double Vm = std::fabs(V) < floor_now ? floor_now : std::fabs(V);
-      double slope;
-      if (q.law.n < 1.0) {
-        // the secant also for a pair whose speed changed sign since the last iterate
-        const bool secant = far || !(V * q.last_speed > 0.0);
-        slope = secant ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
-      } else {
-        slope = damper_slope(q.law, V);
-      }
-      q.last_speed = V;
-      if (!(slope <= q.k_cap)) slope = q.k_cap;
-      if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) slope += q.rho;
-      q.slope = slope;
-    });
+    exec.for_each(
+        nactive, SQUEEZE_LAMBDA(const int t) {
+          ImplicitPair &q = P[A[t]];
+          const double V = q.vstar + pair_approach(q, u);
+          q.speed = V;
+          q.force = damper_force(q.law, V) + guard_force(q, V);
+          const double Vm = std::fabs(V) < floor_now ? floor_now : std::fabs(V);
+          double slope;
+          if (q.law.n < 1.0) {
+            // the secant also for a pair whose speed changed sign since the last iterate
+            const bool secant = far || !(V * q.last_speed > 0.0);
+            slope = secant ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
+          } else {
+            slope = damper_slope(q.law, V);
+          }
+          q.last_speed = V;
+          if (!(slope <= q.k_cap)) slope = q.k_cap;
+          if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) slope += q.rho;
+          q.slope = slope;
+        });
     // -sum of the pair forces on each atom (+e on i, -e on j)
     const int *F = Exec::data(first), *I = Exec::data(incidence);
-    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) {
-      double sum[3] = {0.0, 0.0, 0.0};
-      for (int x = F[a]; x < F[a + 1]; x++) {
-        const ImplicitPair &q = P[I[x] >> 1];
-        const double w = (I[x] & 1) ? q.force : -q.force;
-        for (int c = 0; c < 3; c++) sum[c] += w * q.e[c];
-      }
-      for (int c = 0; c < 3; c++) G[3 * a + c] = sum[c];
-    });
+    exec.for_each(
+        nall, SQUEEZE_LAMBDA(const int a) {
+          double sum[3] = {0.0, 0.0, 0.0};
+          for (int x = F[a]; x < F[a + 1]; x++) {
+            const ImplicitPair &q = P[I[x] >> 1];
+            const double w = (I[x] & 1) ? q.force : -q.force;
+            for (int c = 0; c < 3; c++) sum[c] += w * q.e[c];
+          }
+          for (int c = 0; c < 3; c++) G[3 * a + c] = sum[c];
+        });
     comm.reverse(G, 3);
     const double *m = mdt, *X = Exec::data(gext);
     Sums<3> norms;    // |g|^2, |m u / dt|^2, |pair forces|^2
@@ -648,24 +690,26 @@ template <class Exec, class Comm> class ImplicitSolver {
     const double *m = mdt;
     double *S = Exec::data(pair_value);
     const int *A = Exec::data(active);
-    exec.for_each(nactive, SQUEEZE_LAMBDA(const int t) {
-      const int k = A[t];
-      S[k] = -P[k].slope * pair_approach(P[k], w);    // slope * (w_i - w_j) . e
-    });
+    exec.for_each(
+        nactive, SQUEEZE_LAMBDA(const int t) {
+          const int k = A[t];
+          S[k] = -P[k].slope * pair_approach(P[k], w);    // slope * (w_i - w_j) . e
+        });
     const int *F = Exec::data(first), *I = Exec::data(incidence);
-    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) {
-      double sum[3] = {0.0, 0.0, 0.0};
-      for (int x = F[a]; x < F[a + 1]; x++) {
-        const int k = I[x] >> 1;
-        const double v = (I[x] & 1) ? -S[k] : S[k];
-        for (int c = 0; c < 3; c++) sum[c] += v * P[k].e[c];
-      }
-      for (int c = 0; c < 3; c++) out[3 * a + c] = sum[c];
-    });
+    exec.for_each(
+        nall, SQUEEZE_LAMBDA(const int a) {
+          double sum[3] = {0.0, 0.0, 0.0};
+          for (int x = F[a]; x < F[a + 1]; x++) {
+            const int k = I[x] >> 1;
+            const double v = (I[x] & 1) ? -S[k] : S[k];
+            for (int c = 0; c < 3; c++) sum[c] += v * P[k].e[c];
+          }
+          for (int c = 0; c < 3; c++) out[3 * a + c] = sum[c];
+        });
     comm.reverse(out, 3);
-    exec.for_each(3 * nlocal, SQUEEZE_LAMBDA(const int k) {
-      out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k];
-    });
+    exec.for_each(
+        3 * nlocal,
+        SQUEEZE_LAMBDA(const int k) { out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k]; });
   }
 
   // 3x3 blocks of H per owned atom, inverted (held rows and columns: identity)
@@ -675,20 +719,22 @@ template <class Exec, class Comm> class ImplicitSolver {
     double *Bl = Exec::data(block);
     const ImplicitPair *P = pairs;
     const int *F = Exec::data(first), *I = Exec::data(incidence);
-    exec.for_each(nall, SQUEEZE_LAMBDA(const int a) {
-      double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-      for (int x = F[a]; x < F[a + 1]; x++) {
-        const ImplicitPair &q = P[I[x] >> 1];
-        const double *e = q.e;
-        const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
-                             e[0] * e[1], e[0] * e[2], e[1] * e[2]};
-        for (int c = 0; c < 6; c++) sum[c] += q.slope * b[c];
-      }
-      for (int c = 0; c < 6; c++) Bl[6 * a + c] = sum[c];
-    });
+    exec.for_each(
+        nall, SQUEEZE_LAMBDA(const int a) {
+          double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+          for (int x = F[a]; x < F[a + 1]; x++) {
+            const ImplicitPair &q = P[I[x] >> 1];
+            const double *e = q.e;
+            const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
+                                 e[0] * e[1], e[0] * e[2], e[1] * e[2]};
+            for (int c = 0; c < 6; c++) sum[c] += q.slope * b[c];
+          }
+          for (int c = 0; c < 6; c++) Bl[6 * a + c] = sum[c];
+        });
     comm.reverse(Bl, 6);
     const double *m = mdt;
-    exec.for_each(nlocal, SQUEEZE_LAMBDA(const int i) { invert_block(Bl + 6 * i, m + 3 * i); });
+    exec.for_each(
+        nlocal, SQUEEZE_LAMBDA(const int i) { invert_block(Bl + 6 * i, m + 3 * i); });
   }
 
   // one atom's block B (xx yy zz xy xz yz) plus its masses w, replaced by its inverse
@@ -762,12 +808,14 @@ template <class Exec, class Comm> class ImplicitSolver {
     double *R = Exec::data(r), *Z = Exec::data(z), *D = Exec::data(d), *Q = Exec::data(q),
            *Pv = Exec::data(p);
     const double *G = Exec::data(g);
-    exec.for_each(n3l, SQUEEZE_LAMBDA(const int k) { R[k] = -G[k]; });
+    exec.for_each(
+        n3l, SQUEEZE_LAMBDA(const int k) { R[k] = -G[k]; });
     Sums<2> s = precondition(R, Z);
     double rz = s.v[0];
     const double r0 = std::sqrt(s.v[1]);
     if (r0 == 0.0) return 0;
-    exec.for_each(n3l, SQUEEZE_LAMBDA(const int k) { D[k] = Z[k]; });
+    exec.for_each(
+        n3l, SQUEEZE_LAMBDA(const int k) { D[k] = Z[k]; });
     int it = 0;
     while (it < max_cg) {
       ++it;
@@ -779,15 +827,17 @@ template <class Exec, class Comm> class ImplicitSolver {
       comm.sum(dq.v, 1);
       if (!(dq.v[0] > 0.0)) break;
       const double alpha = rz / dq.v[0];
-      exec.for_each(n3l, SQUEEZE_LAMBDA(const int k) {
-        Pv[k] += alpha * D[k];
-        R[k] -= alpha * Q[k];
-      });
+      exec.for_each(
+          n3l, SQUEEZE_LAMBDA(const int k) {
+            Pv[k] += alpha * D[k];
+            R[k] -= alpha * Q[k];
+          });
       s = precondition(R, Z);
       if (std::sqrt(s.v[1]) <= eta * r0) break;
       const double beta = s.v[0] / rz;
       rz = s.v[0];
-      exec.for_each(n3l, SQUEEZE_LAMBDA(const int k) { D[k] = Z[k] + beta * D[k]; });
+      exec.for_each(
+          n3l, SQUEEZE_LAMBDA(const int k) { D[k] = Z[k] + beta * D[k]; });
     }
     return it;
   }
