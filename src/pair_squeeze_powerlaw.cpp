@@ -63,8 +63,8 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
     stable_tol(1e-10), stable_iter(50), stable_all(false), vreg_auto_any(false), shares_build(-1),
     integrate_groups(0), move_groups(0), stat_solves(0), stat_newton(0), stat_cg(0),
-    stat_unconverged(0), stat_guard(0), stat_newton_max(0),
-    warned_unconverged(0), stat_residual_max(0.0), stat_pairs(0.0), stat_coupled(0.0), comm_ptr(nullptr), comm_width(0),
+    stat_unconverged(0), stat_guard(0), stat_passes(0), stat_newton_max(0), warned_unconverged(0),
+    stat_residual_max(0.0), stat_pairs(0.0), stat_coupled(0.0), comm_ptr(nullptr), comm_width(0),
     check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
     outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0),
     outside_warned(false), announce(true)
@@ -137,9 +137,9 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
 
   const bool newton = force->newton_pair != 0;
   if (vreg_auto_any && !implicit_now() && shares_stale()) count_partners();
-  // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
-  // x virial/energy tally x newton. Stable mode in dynamics: no force here; fix SQUEEZE_STABLE
-  // adds the implicit ones (stable_step) once every other force is known.
+    // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
+    // x virial/energy tally x newton. Stable mode in dynamics: no force here; fix SQUEEZE_STABLE
+    // adds the implicit ones (stable_step) once every other force is known.
 #define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON) \
   if (!implicit_now()) eval<KIND, POW, EV, NEWTON>();
 #define SQUEEZE_DISPATCH_FLAGS(KIND, POW)    \
@@ -463,9 +463,8 @@ template <FormKind KIND> void PairSqueezePowerlaw::build_implicit_pairs()
       const double reach = radius[i] + radius[j] + p.gapcut;
       if (rsq > reach * reach) continue;
       // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
-      const double mu = squeeze::implicit_reduced_mass(mass_of(i), mass_of(j),
-                                                       accel[4 * i + 3] != 0.0,
-                                                       accel[4 * j + 3] != 0.0);
+      const double mu = squeeze::implicit_reduced_mass(
+          mass_of(i), mass_of(j), accel[4 * i + 3] != 0.0, accel[4 * j + 3] != 0.0);
       squeeze::ImplicitPair q = squeeze::implicit_pair<KIND>(
           p, del, std::sqrt(rsq), radius[i], radius[j], &vstar[3 * i], &vstar[3 * j], mu, dt);
       q.i = i;
@@ -592,6 +591,7 @@ void PairSqueezePowerlaw::record_solve(const squeeze::ImplicitStats &st)
   stat_newton_max = MAX(stat_newton_max, st.newton);
   stat_residual_max = MAX(stat_residual_max, st.residual);
   stat_pairs += st.pairs;
+  stat_passes += st.passes;
   stat_coupled += st.coupled_pairs;
   if (!st.converged || st.guard_violations) {
     ++stat_unconverged;
@@ -616,12 +616,13 @@ void PairSqueezePowerlaw::report_solver()
         lmp,
         "pair squeeze/powerlaw: step {}: stable mode: {} solves, Newton iterations {:.3g} per "
         "solve (max {}), CG iterations {:.3g} per solve, largest relative residual {:.3g}, "
-        "coupled pairs {:.3g}% of {:.4g} per solve{}\n",
+        "coupled pairs {:.3g}% of {:.4g} per solve, {:.3g} passes over them per solve{}\n",
         update->ntimestep, stat_solves, double(stat_newton) / stat_solves, stat_newton_max,
         double(stat_cg) / stat_solves, stat_residual_max,
         stat_pairs > 0.0 ? 100.0 * stat_coupled / stat_pairs : 0.0, stat_pairs / stat_solves,
+        double(stat_passes) / stat_solves,
         stat_unconverged ? fmt::format(", {} not converged", stat_unconverged) : std::string());
-  stat_solves = stat_newton = stat_cg = stat_unconverged = stat_guard = 0;
+  stat_solves = stat_newton = stat_cg = stat_unconverged = stat_guard = stat_passes = 0;
   stat_newton_max = 0;
   stat_residual_max = 0.0;
   stat_pairs = stat_coupled = 0.0;

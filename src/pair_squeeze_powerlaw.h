@@ -111,7 +111,7 @@ class PairSqueezePowerlaw : public Pair {
   void find_held_atoms();
   template <squeeze::FormKind KIND> void build_implicit_pairs();
   // solver statistics since the last report
-  long stat_solves, stat_newton, stat_cg, stat_unconverged, stat_guard;
+  long stat_solves, stat_newton, stat_cg, stat_unconverged, stat_guard, stat_passes;
   int stat_newton_max, warned_unconverged;
   double stat_residual_max, stat_pairs, stat_coupled;
   double mass_of(int i) const;    // per-atom or per-type mass

@@ -160,6 +160,7 @@ struct ImplicitStats {
   bool converged = true;
   int guard_violations = 0;    // pairs that still close below half the floor (0 when converged)
   double pairs = 0.0, coupled_pairs = 0.0;    // all pairs, and those in the coupled solve
+  int passes = 0;    // passes over the coupled pairs (gradients, products, line points): the cost
 };
 
 // Guard terms of a pair at approach speed V: its force and slope
@@ -344,6 +345,7 @@ template <class Exec, class Comm> class ImplicitSolver {
     comm.sum(counts.v, 2);
     st.pairs = counts.v[0];
     st.coupled_pairs = counts.v[1];
+    st.passes = passes;
     return st;
   }
 
@@ -507,6 +509,22 @@ template <class Exec, class Comm> class ImplicitSolver {
       speed_floor = s.v[1] > 0.0 ? 1e-3 * std::sqrt(s.v[0] / s.v[1]) : 0.0;
       last_residual = 1.0;
     }
+    // Phi quadratic (every coupled damper linear, n = 1; the guard is piecewise quadratic): the
+    // Newton system is Phi's own, and one CG solve to the tolerance ends the solve, where inexact
+    // Newton steps (CG to sqrt of the residual) would each pay a gradient and a line search more
+    bool quadratic = false;
+    {
+      const ImplicitPair *P = pairs;
+      Sums<1> nonlinear;
+      exec.sum(
+          nactive,
+          SQUEEZE_LAMBDA(const int t, Sums<1> &acc) {
+            if (P[A[t]].law.n != 1.0) acc.v[0] += 1.0;
+          },
+          nonlinear);
+      comm.sum(nonlinear.v, 1);
+      quadratic = nonlinear.v[0] == 0.0;
+    }
     for (int round = 0; round <= set.max_guard; ++round) {
       st.guard_rounds = round;
       bool done = false;
@@ -518,7 +536,11 @@ template <class Exec, class Comm> class ImplicitSolver {
           break;
         }
         ++st.newton;
-        const double eta = std::fmin(0.1, std::sqrt(st.residual));
+        // CG to the Newton step's own accuracy (sqrt of the residual: superlinear convergence),
+        // never below what the tolerance needs (half of it, relative to the residual now)
+        const double needed = 0.5 * set.tol / st.residual;
+        const double eta =
+            std::fmin(0.1, quadratic ? needed : std::fmax(needed, std::sqrt(st.residual)));
         st.cg += newton_direction(eta, set.max_cg);
         double *pd = Exec::data(p);
         comm.forward(pd, 3);
@@ -562,6 +584,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   // active[0 .. nactive): the coupled pairs, whose loops these are
   IVec &first, &incidence, &cursor, &active;
   int nactive = 0;
+  int passes = 0;
 
   void build_incidence()
   {
@@ -616,6 +639,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   // residual |g| / (|m u / dt| + |sum of pair forces|) over the free degrees of freedom
   double gradient(const double *u)
   {
+    ++passes;
     double *G = Exec::data(g);
     ImplicitPair *P = pairs;
     // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
@@ -626,7 +650,7 @@ template <class Exec, class Comm> class ImplicitSolver {
     // Picard step); otherwise dF/dV (quadratic convergence). Both with a floor on the speed,
     // 1e-3 of the RMS approach speed of all pairs times the residual.
     const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
-    const bool far = last_residual > 1e-2;
+    const bool far = last_residual > 1e-1;
     const int *A = Exec::data(active);
     exec.for_each(
         nactive, SQUEEZE_LAMBDA(const int t) {
@@ -686,6 +710,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   // out = H w over the owned atoms (w needs its ghosts)
   void product(const double *w, double *out)
   {
+    ++passes;
     const ImplicitPair *P = pairs;
     const double *m = mdt;
     double *S = Exec::data(pair_value);
@@ -845,6 +870,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   // Phi(u + alpha w) and its derivative in alpha (u, w with ghosts)
   void line_values(const double *u, const double *w, double alpha, double &phi, double &dphi)
   {
+    ++passes;
     const ImplicitPair *P = pairs;
     const double *m = mdt, *X = Exec::data(gext);
     const int *A = Exec::data(active);
@@ -895,6 +921,10 @@ template <class Exec, class Comm> class ImplicitSolver {
     if (!(d0 < 0.0)) return 0.0;
     double alpha = 1.0, phi, dphi;
     line_values(u, Pv, alpha, phi, dphi);
+    // the full step, where it reaches close to the minimum along the line (|dPhi| at most 0.1 of
+    // its start: the strong Wolfe condition; Phi fell, since it still descends there). CG's
+    // step on a quadratic Phi ends at the minimum, and stretching it would cost two passes more.
+    if (dphi < 0.0 && dphi >= 0.1 * d0) return alpha;
     if (dphi < 0.0) {
       double lo = alpha, dlo = dphi;
       for (int k = 0; k < 12 && dphi < 0.0; ++k) {
