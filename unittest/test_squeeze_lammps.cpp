@@ -67,26 +67,29 @@ void setup_spheres(Lammps &l, const std::vector<Sphere> &spheres, const std::str
   double hi = 10.0;
   for (const auto &s : spheres)
     for (double c : s.x) hi = std::fmax(hi, std::fabs(c) + 10.0);
-  l.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f", "newton " + newton,
-          "comm_modify vel yes", "region box block -" + std::to_string(hi) + " " + std::to_string(hi) + " -" +
-              std::to_string(hi) + " " + std::to_string(hi) + " -" + std::to_string(hi) + " " + std::to_string(hi),
+  l.cmds({"units lj", "atom_style sphere", "atom_modify map array", "boundary f f f",
+          "newton " + newton, "comm_modify vel yes",
+          "region box block -" + std::to_string(hi) + " " + std::to_string(hi) + " -" +
+              std::to_string(hi) + " " + std::to_string(hi) + " -" + std::to_string(hi) + " " +
+              std::to_string(hi),
           "create_box 1 box"});
   int id = 0;
   for (const auto &s : spheres) {
     ++id;
     char buf[512];
-    std::snprintf(buf, sizeof buf, "create_atoms 1 single %.17g %.17g %.17g units box", s.x[0], s.x[1], s.x[2]);
+    std::snprintf(buf, sizeof buf, "create_atoms 1 single %.17g %.17g %.17g units box", s.x[0],
+                  s.x[1], s.x[2]);
     l.cmd(buf);
-    std::snprintf(buf, sizeof buf, "set atom %d diameter %.17g vx %.17g vy %.17g vz %.17g", id, 2.0 * s.radius,
-                  s.v[0], s.v[1], s.v[2]);
+    std::snprintf(buf, sizeof buf, "set atom %d diameter %.17g vx %.17g vy %.17g vz %.17g", id,
+                  2.0 * s.radius, s.v[0], s.v[1], s.v[2]);
     l.cmd(buf);
   }
 }
 
 // The expected force on sphere a from sphere b, from the formula of the issue, with f from the
 // core's reference evaluator; film radius B as a function of R.
-std::vector<double> expected_force(const Sphere &a, const Sphere &b, double K, double n, double smin,
-                                   const std::function<double(double)> &film_radius)
+std::vector<double> expected_force(const Sphere &a, const Sphere &b, double K, double n,
+                                   double smin, const std::function<double(double)> &film_radius)
 {
   double del[3], dv[3], r2 = 0.0, dvdx = 0.0;
   for (int d = 0; d < 3; d++) {
@@ -103,7 +106,7 @@ std::vector<double> expected_force(const Sphere &a, const Sphere &b, double K, d
   const double c = B * B / (R * s0);
   const double f = squeeze::film_integral_reference(n, c);
   const double F = 2.0 * M_PI * K * std::pow((2.0 * n + 1.0) / n, n) * std::pow(std::fabs(V), n) *
-                   std::pow(B, n + 3.0) / std::pow(s0, 2.0 * n + 1.0) * f;
+      std::pow(B, n + 3.0) / std::pow(s0, 2.0 * n + 1.0) * f;
   const double sign = V > 0 ? 1.0 : -1.0;
   return {sign * F * del[0] / r, sign * F * del[1] / r, sign * F * del[2] / r};
 }
@@ -151,7 +154,10 @@ std::vector<Sphere> random_pairs(std::mt19937_64 &rng, int count, double gapcut,
   return s;
 }
 
-bool file_exists(const std::string &path) { return std::ifstream(path).good(); }
+bool file_exists(const std::string &path)
+{
+  return std::ifstream(path).good();
+}
 
 }    // namespace
 
@@ -172,17 +178,25 @@ TEST_P(TwoSpheres, ForceMatchesFormula)
     std::string arg;
     std::function<double(double)> B;
   };
-  const std::vector<Film> films = {{"", [](double R) { return R; }},
-                                   {"film radius 0.9", [](double) { return 0.9; }},
-                                   {"film ratio 0.6", [](double R) { return 0.6 * R; }}};
+  const std::vector<Film> films = {{"",
+                                    [](double R) {
+                                      return R;
+                                    }},
+                                   {"film radius 0.9",
+                                    [](double) {
+                                      return 0.9;
+                                    }},
+                                   {"film ratio 0.6", [](double R) {
+                                      return 0.6 * R;
+                                    }}};
   for (const auto &film : films) {
     Lammps l;
     setup_spheres(l, spheres);
     l.cmd("pair_style squeeze/powerlaw form " + form);
     // vreg 0: the plain power law; smin tiny so that it never binds here
     char buf[256];
-    std::snprintf(buf, sizeof buf, "pair_coeff * * %.17g %.17g %.17g %s smin 1e-12 vreg 0", K, n, gapcut,
-                  film.arg.c_str());
+    std::snprintf(buf, sizeof buf, "pair_coeff * * %.17g %.17g %.17g %s smin 1e-12 vreg 0", K, n,
+                  gapcut, film.arg.c_str());
     l.cmd(buf);
     l.cmd("run 0 post no");
     double worst = 0.0;
@@ -192,7 +206,8 @@ TEST_P(TwoSpheres, ForceMatchesFormula)
       const auto got = l.force(2 * p + 1);
       const auto got_b = l.force(2 * p + 2);
       worst = std::fmax(worst, rel_error(got, want));
-      for (int d = 0; d < 3; d++) EXPECT_EQ(got[d], -got_b[d]) << "pair " << p << ": not equal and opposite";
+      for (int d = 0; d < 3; d++)
+        EXPECT_EQ(got[d], -got_b[d]) << "pair " << p << ": not equal and opposite";
     }
     EXPECT_LE(worst, 1e-10) << "form " << form << " n = " << n << " " << film.arg;
   }
@@ -212,7 +227,8 @@ TEST(Reynolds, NewtonianLimit)
     Sphere b{{R1 + R2 + s0, 0.0, 0.0}, {-0.5 * V, 0.0, 0.0}, R2};
     Lammps l;
     setup_spheres(l, {a, b});
-    l.cmds({"pair_style squeeze/powerlaw", "pair_coeff * * 2.5 1.0 0.5 smin 1e-12", "run 0 post no"});
+    l.cmds(
+        {"pair_style squeeze/powerlaw", "pair_coeff * * 2.5 1.0 0.5 smin 1e-12", "run 0 post no"});
     const double reynolds = 1.5 * M_PI * mu * R * R * V / s0;
     const auto f = l.force(1);
     // on approach sphere 1 (at lower x) is pushed towards -x
@@ -260,12 +276,14 @@ TEST(Direction, SignEqualOppositeAndSingle)
       auto *atom = l.lmp->atom;
       const int i = atom->map(1), j = atom->map(2);
       double rsq = 0.0;
-      for (int d = 0; d < 3; d++) rsq += (atom->x[i][d] - atom->x[j][d]) * (atom->x[i][d] - atom->x[j][d]);
+      for (int d = 0; d < 3; d++)
+        rsq += (atom->x[i][d] - atom->x[j][d]) * (atom->x[i][d] - atom->x[j][d]);
       double fforce = 0.0;
       const double eng = l.lmp->force->pair->single(i, j, 1, 1, rsq, 1.0, 1.0, fforce);
       EXPECT_EQ(eng, 0.0);
       for (int d = 0; d < 3; d++)
-        EXPECT_NEAR(fforce * (atom->x[i][d] - atom->x[j][d]), f1[d], 1e-13 * (1.0 + std::fabs(along)));
+        EXPECT_NEAR(fforce * (atom->x[i][d] - atom->x[j][d]), f1[d],
+                    1e-13 * (1.0 + std::fabs(along)));
     }
   }
 }
@@ -280,7 +298,8 @@ TEST(Smin, GapBelowSminAndOverlapUseSmin)
     Sphere b{{2.0 + gap, 0, 0}, {-0.5, 0, 0}, 1.0};
     Lammps l;
     setup_spheres(l, {a, b});
-    l.cmds({"pair_style squeeze/powerlaw", "pair_coeff * * 1.0 1.5 0.3 smin 0.05", "run 0 post no"});
+    l.cmds(
+        {"pair_style squeeze/powerlaw", "pair_coeff * * 1.0 1.5 0.3 smin 0.05", "run 0 post no"});
     const auto f = l.force(1);
     EXPECT_TRUE(std::isfinite(f[0]));
     forces.push_back(f[0]);
@@ -361,17 +380,19 @@ TEST(Errors, PairCoeff)
 TEST(Errors, PairStyleAndFile)
 {
   const auto file = small_a5_file();
-  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw coeffs no-such-file.sqz"}),
-              HasSubstr("pair_style squeeze/powerlaw: coefficient file no-such-file.sqz not found"));
+  EXPECT_THAT(
+      error_of(SPHERES, {"pair_style squeeze/powerlaw coeffs no-such-file.sqz"}),
+      HasSubstr("pair_style squeeze/powerlaw: coefficient file no-such-file.sqz not found"));
   EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw smooth yes"}),
               HasSubstr("pair_style squeeze/powerlaw: unknown keyword smooth"));
-  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw form C7"}), HasSubstr("unknown form 'C7'"));
+  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw form C7"}),
+              HasSubstr("unknown form 'C7'"));
   EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw coeffs " + file + " form OCTAVE"}),
               HasSubstr("form OCTAVE requested, but coefficient file /"));    // resolved path
   EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw coeffs " + file + " form OCTAVE"}),
               HasSubstr(file + " holds form A5"));
-  const auto msg =
-      error_of(SPHERES, {"pair_style squeeze/powerlaw coeffs " + file, "pair_coeff * * 1.0 0.7 0.3"});
+  const auto msg = error_of(
+      SPHERES, {"pair_style squeeze/powerlaw coeffs " + file, "pair_coeff * * 1.0 0.7 0.3"});
   EXPECT_THAT(msg, HasSubstr("flow index n = 0.7 is not in coefficient file /"));
   EXPECT_THAT(msg, HasSubstr(file + " (nearest n: 0.5 and 1;"));
   // an existing file: merge into it (fit -o would replace it)
@@ -391,11 +412,13 @@ TEST(Errors, PairStyleAndFile)
 TEST(Errors, InitStyle)
 {
   // atom style without radius
-  EXPECT_THAT(error_of({"units lj", "atom_style atomic", "comm_modify vel yes", "region box block 0 10 0 10 0 10",
-                        "create_box 1 box", "create_atoms 1 single 5 5 5", "mass 1 1.0",
-                        "pair_style squeeze/powerlaw form exact", "pair_coeff * * 1 0.5 0.3"},
-                       {"run 0"}),
-              HasSubstr("pair squeeze/powerlaw requires atom attribute radius (atom_style sphere)"));
+  EXPECT_THAT(
+      error_of({"units lj", "atom_style atomic", "comm_modify vel yes",
+                "region box block 0 10 0 10 0 10", "create_box 1 box",
+                "create_atoms 1 single 5 5 5", "mass 1 1.0",
+                "pair_style squeeze/powerlaw form exact", "pair_coeff * * 1 0.5 0.3"},
+               {"run 0"}),
+      HasSubstr("pair squeeze/powerlaw requires atom attribute radius (atom_style sphere)"));
   // ghost velocities missing
   auto setup = SPHERES;
   setup.erase(setup.begin() + 2);
@@ -439,6 +462,36 @@ TEST(StableMode, MinimizationUsesThePlainForce)
   EXPECT_EQ(force_of("", "minimize 0 0 0 0"), plain);
 }
 
+// A restart keeps stable_pairs: the force of the set-up step after read_restart is the one of
+// the mode the restart was written with (two spheres at gap 0.1, K = 0.1, dt = 1e-3: the pair is
+// soft, stepped explicitly with stiff, coupled with all)
+TEST(StableMode, RestartKeepsStablePairs)
+{
+  auto run_from = [](const std::string &restart, const std::string &style) {
+    Lammps l;
+    l.cmd("read_restart " + restart);
+    if (!style.empty())
+      l.cmds({"pair_style squeeze/powerlaw " + style, "pair_coeff * * 0.1 1.0 0.3"});
+    l.cmds({"fix step all nve/sphere", "timestep 1e-3", "run 0"});
+    return l.lmp->atom->f[0][0];    // one rank: atom 1 is the first
+  };
+  for (const std::string which : {"stiff", "all"}) {
+    const std::string restart = "squeeze-stable-" + which + ".restart";
+    {
+      Lammps l;
+      l.cmds(SPHERES);
+      l.cmds({"set atom 1 vx 0.3", "pair_style squeeze/powerlaw stable yes stable_pairs " + which,
+              "pair_coeff * * 0.1 1.0 0.3", "fix step all nve/sphere", "timestep 1e-3", "run 2",
+              "write_restart " + restart});
+    }
+    const double stiff = run_from(restart, "stable yes stable_pairs stiff");
+    const double all = run_from(restart, "stable yes stable_pairs all");
+    ASSERT_NE(stiff, all);    // premise: the two modes give different forces here
+    EXPECT_EQ(run_from(restart, ""), which == "stiff" ? stiff : all) << which;
+    std::remove(restart.c_str());
+  }
+}
+
 // fix adapt of K: the force scales with K (reinit -> init_one recomputes the prefactor)
 TEST(Adapt, ExtractK)
 {
@@ -448,7 +501,8 @@ TEST(Adapt, ExtractK)
   setup_spheres(l, {a, b});
   l.cmds({"pair_style squeeze/powerlaw form exact", "pair_coeff * * 1.0 0.5 0.3", "run 0 post no"});
   const double f1 = l.force(1)[0];
-  l.cmds({"variable k equal 3.0", "fix ad all adapt 1 pair squeeze/powerlaw K * * v_k reset no", "run 0 post no"});
+  l.cmds({"variable k equal 3.0", "fix ad all adapt 1 pair squeeze/powerlaw K * * v_k reset no",
+          "run 0 post no"});
   EXPECT_NEAR(l.force(1)[0] / f1, 3.0, 1e-14);
   int dim = 0;
   EXPECT_NE(l.lmp->force->pair->extract("n", dim), nullptr);
