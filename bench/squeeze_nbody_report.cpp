@@ -10,7 +10,7 @@
    2. Cost: a random periodic suspension of 1000 spheres (K = 1, smin 0.01, vreg 0), wall time
       per step of the plain mode at dt = 0.5 tau_min and of the stable mode at dt = 0.5, 10 and
       100 tau_min (tau_min at the start). Goal: a stable step at most 3x a plain step.
-   Prints CSV blocks; `bash bench/stability-report.sh` runs it. */
+   Prints CSV blocks; `bash bench/stability-report.sh` runs it; `--cost`: the cost block alone. */
 
 #include "squeeze_coeffs.h"
 
@@ -81,7 +81,9 @@ double suspension_step(double n, const std::string &style, double dt, int steps,
 int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
-  const bool quick = argc > 1 && std::string(argv[1]) == "--quick";
+  const std::string option = argc > 1 ? argv[1] : "";
+  const bool quick = option == "--quick";
+  const bool cost_only = option == "--cost";    // the cost block alone (20 steps per run)
   const auto file =
       squeeze::read_coeff_file(std::string(SQUEEZE_POTENTIALS_DIR) + "/squeeze-default.sqz");
   std::vector<squeeze::FilmFormStore> stores;
@@ -93,6 +95,7 @@ int main(int argc, char **argv)
               "wall_seconds\n");
   for (int N : {3, 7})
     for (double n : {0.5, 1.0, 1.5}) {
+      if (cost_only) break;
       stores.push_back(squeeze::make_film_form(file.form, *file.find(n)));
       auto s = squeeze_test::make_chain(N, 0.1, 100.0, n, 0.0, 1);
       s.form = &stores.back().form;
@@ -125,16 +128,21 @@ int main(int argc, char **argv)
 
   std::printf("# cost: 1000-sphere suspension, wall seconds per step\n");
   std::printf("n,mode,dt_over_tau_min,seconds_per_step,ratio_to_plain\n");
+  // stable: stable_pairs stiff (the default); stable_all: stable_pairs all
   for (double n : {0.5, 1.0, 1.5}) {
     double tau = 0.0;
     suspension_step(n, "", 1e-3, 0, &tau);
-    const int steps = quick ? 20 : 100;
+    const int steps = quick || cost_only ? 20 : 100;
     const double plain = suspension_step(n, "", 0.5 * tau, steps, nullptr);
     std::printf("%.1f,plain,0.5,%.3e,1\n", n, plain);
     for (double ratio : {0.5, 10.0, 100.0}) {
-      const double t = suspension_step(n, "stable yes", ratio * tau, steps, nullptr);
-      std::printf("%.1f,stable,%g,%.3e,%.2f\n", n, ratio, t, t / plain);
-      std::fflush(stdout);
+      for (const char *mode : {"stable", "stable_all"}) {
+        const std::string style = mode == std::string("stable") ? "stable yes"
+                                                                 : "stable yes stable_pairs all";
+        const double t = suspension_step(n, style, ratio * tau, steps, nullptr);
+        std::printf("%.1f,%s,%g,%.3e,%.2f\n", n, mode, ratio, t, t / plain);
+        std::fflush(stdout);
+      }
     }
   }
   MPI_Finalize();

@@ -1,8 +1,8 @@
 # Runs in.mpi-stable (stable yes) on 1, 2 and 4 MPI ranks, newton on and off, for n = 0.5 and 1.5,
 # and with -DKOKKOS=ON also squeeze/powerlaw/kk (1 and 2 threads, a full list with newton off,
 # 2 ranks): final positions and velocities within 1e-9 of the CPU style on 1 rank (the solver
-# tolerance is 1e-13), and tau_min from compute pair the same in every run (it was summed over
-# the ranks).
+# tolerance is 1e-13), and tau_min from compute pair the same in every run to 1e-7 (it was
+# summed over the ranks).
 # cmake -DLMP=... -DMPIEXEC=... -DDECK=... -DWORK=... [-DKOKKOS=ON] -P mpi_stable.cmake
 # SPDX-License-Identifier: GPL-2.0-or-later
 file(MAKE_DIRECTORY ${WORK})
@@ -65,7 +65,10 @@ foreach(n 0.5 1.5)
     endif()
     file(READ ${WORK}/tau.${n}.${run} tau)
     string(STRIP "${tau}" tau)
-    execute_process(COMMAND awk -v a=${tau1} -v b=${tau} "BEGIN { d = (a - b) / a; if (d < 0) d = -d; printf \"%.3g\", d; exit (d > 1e-9 || a <= 0) }"
+    # tau_min of n < 1 goes as |V|^(1 - n) at the stiffest pair, whose speed can be small: states
+    # equal to 1e-14 give tau_min equal to about 1e-9. The bug this guards against (tau_min summed
+    # over the ranks) was a factor of the rank count.
+    execute_process(COMMAND awk -v a=${tau1} -v b=${tau} "BEGIN { d = (a - b) / a; if (d < 0) d = -d; printf \"%.3g\", d; exit (d > 1e-7 || a <= 0) }"
                     OUTPUT_VARIABLE rel RESULT_VARIABLE rc)
     message(STATUS "n ${n}, ${run}: tau_min ${tau} vs ${tau1} on 1 rank, relative difference ${rel}")
     if(NOT rc EQUAL 0)
