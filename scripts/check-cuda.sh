@@ -66,9 +66,11 @@ if [ ! -f "$lammps_src/.prepared" ]; then
   exit 1
 fi
 export NVCC_WRAPPER_DEFAULT_COMPILER=${ccbin:-g++}
+# the architecture also for CMake's compiler probe: nvcc_wrapper's default (sm_70) is gone in CUDA 13
 cmake -S . -B "$out/build" -DSQUEEZE_LAMMPS_DIR="$lammps_src" -DSQUEEZE_KOKKOS=ON \
       -DCMAKE_CXX_COMPILER="$lammps_src/lib/kokkos/bin/nvcc_wrapper" -DKokkos_ENABLE_CUDA=ON \
       -DKokkos_ENABLE_OPENMP=OFF -DKokkos_ENABLE_SERIAL=ON -DKokkos_ARCH_"$arch"=ON -DBUILD_OMP=OFF \
+      -DCMAKE_CXX_FLAGS="-arch=sm_$sm" \
       -DCUDAToolkit_ROOT="$(dirname "$(dirname "$nvcc")")" >"$out/configure.log" 2>&1 ||
   { tail -n 40 "$out/configure.log"; exit 1; }
 rules=lammps/CMakeFiles/lammps.dir/build.make    # paths in it are relative to the build's top

@@ -352,8 +352,8 @@ template <class Exec, class Comm> class ImplicitSolver {
   // The split. A pair whose damping the explicit step takes without overshoot is stepped as the
   // plain mode steps it: its force is F(V) at the speed V of the last drift (u on entry), and it
   // enters the coupled problem as a constant load (gext). With c_p its damping rate (below),
-  // the explicit pairs E together have
-  //   lambda_max(M^-1 C_E) <= 2 max_i sum_{p in E at i} c_p / m_i      (a a^T <= 2 (e e^T)_i + 2 (e e^T)_j)
+  // the explicit pairs E together have (a a^T <= 2 (e e^T)_i + 2 (e e^T)_j for a pair's a)
+  //   lambda_max(M^-1 C_E) <= 2 max_i sum_{p in E at i} c_p / m_i
   // so each atom's explicit pairs may spend a budget B_i = m_i / (2 dt): then dt lambda_max <= 1,
   // the explicit update (1 - dt M^-1 C_E) has no growing or oscillating mode, and it composes
   // with the coupled backward-Euler step (M + dt C_coupled)^-1 M, a contraction in the

@@ -107,10 +107,10 @@ TEST(ImplicitSolve, OptimalityEnergyMomentum)
 TEST(ImplicitSolve, SplitStepsOnlyTheSoftPairsExplicitly)
 {
   // the 19-sphere cluster with face pairs (gaps near 0.1) and edge pairs (gaps near 0.56); at
-  // dt = 1e-2 some pairs are too stiff for the explicit step (n = 1: 27 of 78), at 1e-3 none. The split's
-  // solution: explicit pairs carry F at the last drift's speed and meet the rate bound, coupled
-  // pairs carry F at the new velocities; without loads the step never raises the kinetic
-  // energy.
+  // dt = 1e-2 some pairs are too stiff for the explicit step (n = 1: 27 of 78), at 1e-3 none.
+  // The split's solution: explicit pairs carry F at the last drift's speed and meet the rate
+  // bound, coupled pairs carry F at the new velocities; without loads the step never raises the
+  // kinetic energy.
   int mixed = 0;
   for (double n : {0.5, 1.0, 1.5})
     for (double dt : {1e-3, 1e-2})
