@@ -460,7 +460,7 @@ template <class Exec, class Comm> class ImplicitSolver {
           if (final) A[partial] = k;
           partial += 1;
         });
-    build_incidence();
+    if (nactive < npairs) build_incidence();    // (all coupled: the lists are those built above)
   }
 
   // a damper's rate for the explicit step at speed V: the larger of the secant F / V and the
