@@ -275,7 +275,7 @@ struct SerialExec {
    the members are public: CUDA's device lambdas may not sit in private member functions. */
 // The solver's work vectors, kept by a caller that solves every step (no allocation per solve)
 template <class Exec> struct ImplicitWorkspace {
-  typename Exec::Vec g, p, r, z, d, q, zero, block, pair_value, share, gext, levels;
+  typename Exec::Vec g, p, r, z, d, q, block, pair_value, share, gext, levels;
   typename Exec::IVec first, incidence, cursor, active;
 };
 
@@ -288,7 +288,7 @@ template <class Exec, class Comm> class ImplicitSolver {
                  Comm &comm_, ImplicitWorkspace<Exec> &work, const Exec &exec_ = Exec()) :
       pairs(pairs_),
       npairs(npairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_), exec(exec_), g(work.g),
-      p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), zero(work.zero), block(work.block),
+      p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), block(work.block),
       pair_value(work.pair_value), share(work.share), gext(work.gext), levels(work.levels),
       first(work.first), incidence(work.incidence), cursor(work.cursor), active(work.active)
   {
@@ -481,14 +481,34 @@ template <class Exec, class Comm> class ImplicitSolver {
     Exec::assign(p, n3, 0.0);
     Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
     const int *A = Exec::data(active);
-    // the guess or zero, whichever is lower
+    // the guess or zero (v = v*), whichever has the lower Phi: both in one pass
     {
-      Exec::assign(zero, n3, 0.0);
-      double *z0 = Exec::data(zero);
-      double phi_guess = 0, d_guess = 0, phi_zero = 0, d_zero = 0;
-      line_values(u, z0, 0.0, phi_guess, d_guess);
-      line_values(z0, z0, 0.0, phi_zero, d_zero);
-      if (phi_zero < phi_guess)
+      ++passes;
+      const ImplicitPair *P = pairs;
+      const double *m = mdt, *X = Exec::data(gext);
+      Sums<2> sp;
+      Sums<1> sd;
+      exec.sum(
+          nactive,
+          SQUEEZE_LAMBDA(const int t, Sums<2> &acc) {
+            const ImplicitPair &qq = P[A[t]];
+            const double V = qq.vstar + pair_approach(qq, u), V0 = qq.vstar;
+            const double F = damper_force(qq.law, V), F0 = damper_force(qq.law, V0);
+            acc.v[0] +=
+                qq.weight * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
+            acc.v[1] +=
+                qq.weight * (damper_potential_from_force(qq.law, V0, F0) + guard_potential(qq, V0));
+          },
+          sp);
+      exec.sum(
+          3 * nlocal,
+          SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
+            if (m[k] != 0.0) acc.v[0] += (0.5 * m[k] * u[k] + X[k]) * u[k];
+          },
+          sd);
+      double phi[2] = {sp.v[0] + sd.v[0], sp.v[1]};    // Phi(guess), Phi(0)
+      comm.sum(phi, 2);
+      if (phi[1] < phi[0])
         exec.for_each(
             static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] = 0.0; });
     }
@@ -576,7 +596,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   const double *mdt;
   Comm &comm;
   Exec exec;
-  Vec &g, &p, &r, &z, &d, &q, &zero, &block;    // gradient, Newton step, CG vectors, blocks
+  Vec &g, &p, &r, &z, &d, &q, &block;    // gradient, Newton step, CG vectors, blocks
   Vec &pair_value;                              // per pair: its term of a product
   Vec &share, &gext, &levels;    // the split: budgets, explicit pairs' loads, level sums
   // per atom (owned and ghost): its pairs, incidence[first[a] .. first[a + 1]), as 2 k where it
