@@ -220,6 +220,12 @@ template <int K> struct Sums {
 #endif
 };
 
+#if defined(__GNUC__)
+#define SQUEEZE_FLATTEN __attribute__((flatten))
+#else
+#define SQUEEZE_FLATTEN
+#endif
+
 // The solver's loops: every pass over the pairs, the atoms or the degrees of freedom is one
 // for_each, sum or scan of a lambda. These run them in order on the host (the CPU style, the core
 // tests); the Kokkos style supplies the same members as parallel kernels on device vectors
@@ -232,13 +238,19 @@ struct SerialExec {
   static int *data(IVec &v) { return v.data(); }
   static void assign(Vec &v, std::size_t n, double value) { v.assign(n, value); }
   static void assign(IVec &v, std::size_t n, int value) { v.assign(n, value); }
-  template <class F> void for_each(int n, const F &f) const
+  // The loop bodies are inlined (flatten), and a sum's accumulator is a local: left out of
+  // line, every += of a sum is a store and a load through a reference, which the compiler
+  // cannot keep in a register (it might alias the arrays the body writes), and costs a
+  // store-to-load latency per term.
+  template <class F> SQUEEZE_FLATTEN void for_each(int n, const F &f) const
   {
     for (int k = 0; k < n; k++) f(k);
   }
-  template <class S, class F> void sum(int n, const F &f, S &s) const
+  template <class S, class F> SQUEEZE_FLATTEN void sum(int n, const F &f, S &s) const
   {
-    for (int k = 0; k < n; k++) f(k, s);
+    S local = s;
+    for (int k = 0; k < n; k++) f(k, local);
+    s = local;
   }
   // exclusive prefix sum: f(k, partial, final) adds entry k to partial; returns the total
   template <class F> int scan(int n, const F &f) const
@@ -275,8 +287,8 @@ struct SerialExec {
    the members are public: CUDA's device lambdas may not sit in private member functions. */
 // The solver's work vectors, kept by a caller that solves every step (no allocation per solve)
 template <class Exec> struct ImplicitWorkspace {
-  typename Exec::Vec g, p, r, z, d, q, block, pair_value, share, gext, levels;
-  typename Exec::IVec first, incidence, cursor, active;
+  typename Exec::Vec g, p, r, z, d, q, block, pair_value, share, gext, levels, hot, pair_vec;
+  typename Exec::IVec first, incidence, cursor, active, hot_atoms;
 };
 
 template <class Exec, class Comm> class ImplicitSolver {
@@ -290,7 +302,8 @@ template <class Exec, class Comm> class ImplicitSolver {
       npairs(npairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_), exec(exec_), g(work.g),
       p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), block(work.block),
       pair_value(work.pair_value), share(work.share), gext(work.gext), levels(work.levels),
-      first(work.first), incidence(work.incidence), cursor(work.cursor), active(work.active)
+      hot(work.hot), pair_vec(work.pair_vec), first(work.first), incidence(work.incidence),
+      cursor(work.cursor), active(work.active), hot_atoms(work.hot_atoms)
   {
   }
 
@@ -402,7 +415,8 @@ template <class Exec, class Comm> class ImplicitSolver {
           Bu[i] = mi == 0.0 ? INFINITY : 0.5 * mi;
         });
     comm.forward(Bu, 1);
-    // per atom and level: the sum of its pairs' rates at or below B 2^-l
+    // per atom and level: the sum of its pairs' rates at or below B 2^-l (every pair is active
+    // here, so the incidence lists' t is the pair index k)
     const int *F = Exec::data(first), *I = Exec::data(incidence);
     exec.for_each(
         nall, SQUEEZE_LAMBDA(const int a) {
@@ -597,12 +611,17 @@ template <class Exec, class Comm> class ImplicitSolver {
   Comm &comm;
   Exec exec;
   Vec &g, &p, &r, &z, &d, &q, &block;    // gradient, Newton step, CG vectors, blocks
-  Vec &pair_value;                              // per pair: its term of a product
+  Vec &pair_value;    // per pair: its rate (the split); its speed's rate along a line (by t)
   Vec &share, &gext, &levels;    // the split: budgets, explicit pairs' loads, level sums
-  // per atom (owned and ghost): its pairs, incidence[first[a] .. first[a + 1]), as 2 k where it
-  // is pair k's i and 2 k + 1 where it is its j and the pair adds to j (to_j), in pair order;
-  // active[0 .. nactive): the coupled pairs, whose loops these are
-  IVec &first, &incidence, &cursor, &active;
+  // The coupled pairs' data that CG reads, packed in their order t (pair active[t]): the pair
+  // loops of products stream it instead of striding through ImplicitPair, and the gathers read
+  // 3 values per pair. hot[4 t ..]: e and the Newton slope; hot_atoms[2 t ..]: i and j;
+  // pair_vec[3 t ..]: the pair's term of a product or of the gradient, times e.
+  Vec &hot, &pair_vec;
+  // per atom (owned and ghost): its coupled pairs, incidence[first[a] .. first[a + 1]), as 2 t
+  // where it is pair active[t]'s i and 2 t + 1 where it is its j and the pair adds to j (to_j),
+  // in pair order; active[0 .. nactive): the coupled pairs, whose loops these are
+  IVec &first, &incidence, &cursor, &active, &hot_atoms;
   int nactive = 0;
   int passes = 0;
 
@@ -635,12 +654,13 @@ template <class Exec, class Comm> class ImplicitSolver {
     exec.for_each(
         nactive, SQUEEZE_LAMBDA(const int t) {
           const int k = A[t];
-          I[F[P[k].i] + Exec::fetch_add(C[P[k].i], 1)] = 2 * k;
-          if (P[k].to_j) I[F[P[k].j] + Exec::fetch_add(C[P[k].j], 1)] = 2 * k + 1;
+          I[F[P[k].i] + Exec::fetch_add(C[P[k].i], 1)] = 2 * t;
+          if (P[k].to_j) I[F[P[k].j] + Exec::fetch_add(C[P[k].j], 1)] = 2 * t + 1;
         });
     exec.for_each(
         n, SQUEEZE_LAMBDA(const int a) {
-          // insertion sort: the gathers add in pair order, whatever order the fill ran in
+          // insertion sort: the gathers add in pair order (t follows k), whatever order the
+          // fill ran in
           for (int x = F[a] + 1; x < F[a + 1]; x++) {
             const int e = I[x];
             int y = x - 1;
@@ -650,6 +670,18 @@ template <class Exec, class Comm> class ImplicitSolver {
             }
             I[y + 1] = e;
           }
+        });
+    Exec::assign(hot, 4 * static_cast<std::size_t>(nactive), 0.0);
+    Exec::assign(hot_atoms, 2 * static_cast<std::size_t>(nactive), 0);
+    Exec::assign(pair_vec, 3 * static_cast<std::size_t>(nactive), 0.0);
+    double *H = Exec::data(hot);
+    int *IJ = Exec::data(hot_atoms);
+    exec.for_each(
+        nactive, SQUEEZE_LAMBDA(const int t) {
+          const ImplicitPair &q = P[A[t]];
+          for (int c = 0; c < 3; c++) H[4 * t + c] = q.e[c];
+          IJ[2 * t] = q.i;
+          IJ[2 * t + 1] = q.j;
         });
   }
   double speed_floor = 0.0;      // n < 1: the Newton matrix takes dF/dV at no lower speed (times
@@ -672,6 +704,7 @@ template <class Exec, class Comm> class ImplicitSolver {
     const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
     const bool far = last_residual > 1e-1;
     const int *A = Exec::data(active);
+    double *H = Exec::data(hot), *T = Exec::data(pair_vec);
     exec.for_each(
         nactive, SQUEEZE_LAMBDA(const int t) {
           ImplicitPair &q = P[A[t]];
@@ -691,6 +724,8 @@ template <class Exec, class Comm> class ImplicitSolver {
           if (!(slope <= q.k_cap)) slope = q.k_cap;
           if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) slope += q.rho;
           q.slope = slope;
+          H[4 * t + 3] = slope;
+          for (int c = 0; c < 3; c++) T[3 * t + c] = q.force * q.e[c];
         });
     // -sum of the pair forces on each atom (+e on i, -e on j)
     const int *F = Exec::data(first), *I = Exec::data(incidence);
@@ -698,9 +733,11 @@ template <class Exec, class Comm> class ImplicitSolver {
         nall, SQUEEZE_LAMBDA(const int a) {
           double sum[3] = {0.0, 0.0, 0.0};
           for (int x = F[a]; x < F[a + 1]; x++) {
-            const ImplicitPair &q = P[I[x] >> 1];
-            const double w = (I[x] & 1) ? q.force : -q.force;
-            for (int c = 0; c < 3; c++) sum[c] += w * q.e[c];
+            const double *fe = T + 3 * (I[x] >> 1);
+            if (I[x] & 1)
+              for (int c = 0; c < 3; c++) sum[c] += fe[c];
+            else
+              for (int c = 0; c < 3; c++) sum[c] -= fe[c];
           }
           for (int c = 0; c < 3; c++) G[3 * a + c] = sum[c];
         });
@@ -727,34 +764,46 @@ template <class Exec, class Comm> class ImplicitSolver {
     return std::sqrt(norms.v[0]) / (std::sqrt(norms.v[1]) + std::sqrt(norms.v[2]));
   }
 
-  // out = H w over the owned atoms (w needs its ghosts)
-  void product(const double *w, double *out)
+  // out = H w over the owned atoms (w needs its ghosts); returns w . out (global)
+  double product(const double *w, double *out)
   {
     ++passes;
-    const ImplicitPair *P = pairs;
-    const double *m = mdt;
-    double *S = Exec::data(pair_value);
-    const int *A = Exec::data(active);
+    const double *m = mdt, *H = Exec::data(hot);
+    const int *IJ = Exec::data(hot_atoms);
+    double *T = Exec::data(pair_vec);
     exec.for_each(
         nactive, SQUEEZE_LAMBDA(const int t) {
-          const int k = A[t];
-          S[k] = -P[k].slope * pair_approach(P[k], w);    // slope * (w_i - w_j) . e
+          const double *e = H + 4 * t;
+          const double *wi = w + 3 * IJ[2 * t], *wj = w + 3 * IJ[2 * t + 1];
+          const double approach =
+              -((wi[0] - wj[0]) * e[0] + (wi[1] - wj[1]) * e[1] + (wi[2] - wj[2]) * e[2]);
+          const double S = -e[3] * approach;    // slope * (w_i - w_j) . e
+          for (int c = 0; c < 3; c++) T[3 * t + c] = S * e[c];
         });
     const int *F = Exec::data(first), *I = Exec::data(incidence);
     exec.for_each(
         nall, SQUEEZE_LAMBDA(const int a) {
           double sum[3] = {0.0, 0.0, 0.0};
           for (int x = F[a]; x < F[a + 1]; x++) {
-            const int k = I[x] >> 1;
-            const double v = (I[x] & 1) ? -S[k] : S[k];
-            for (int c = 0; c < 3; c++) sum[c] += v * P[k].e[c];
+            const double *se = T + 3 * (I[x] >> 1);
+            if (I[x] & 1)
+              for (int c = 0; c < 3; c++) sum[c] -= se[c];
+            else
+              for (int c = 0; c < 3; c++) sum[c] += se[c];
           }
           for (int c = 0; c < 3; c++) out[3 * a + c] = sum[c];
         });
     comm.reverse(out, 3);
-    exec.for_each(
+    Sums<1> dot;
+    exec.sum(
         3 * nlocal,
-        SQUEEZE_LAMBDA(const int k) { out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k]; });
+        SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
+          out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k];
+          acc.v[0] += w[k] * out[k];
+        },
+        dot);
+    comm.sum(dot.v, 1);
+    return dot.v[0];
   }
 
   // 3x3 blocks of H per owned atom, inverted (held rows and columns: identity)
@@ -762,17 +811,16 @@ template <class Exec, class Comm> class ImplicitSolver {
   {
     Exec::assign(block, 6 * static_cast<std::size_t>(nall), 0.0);
     double *Bl = Exec::data(block);
-    const ImplicitPair *P = pairs;
+    const double *H = Exec::data(hot);
     const int *F = Exec::data(first), *I = Exec::data(incidence);
     exec.for_each(
         nall, SQUEEZE_LAMBDA(const int a) {
           double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
           for (int x = F[a]; x < F[a + 1]; x++) {
-            const ImplicitPair &q = P[I[x] >> 1];
-            const double *e = q.e;
+            const double *e = H + 4 * (I[x] >> 1);
             const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
                                  e[0] * e[1], e[0] * e[2], e[1] * e[2]};
-            for (int c = 0; c < 6; c++) sum[c] += q.slope * b[c];
+            for (int c = 0; c < 6; c++) sum[c] += e[3] * b[c];
           }
           for (int c = 0; c < 6; c++) Bl[6 * a + c] = sum[c];
         });
@@ -814,16 +862,24 @@ template <class Exec, class Comm> class ImplicitSolver {
     }
   }
 
-  // out = B^-1 in with the inverted blocks, held components 0; returns the sums in.out, in.in
-  Sums<2> precondition(const double *in, double *out)
+  // out = B^-1 in with the inverted blocks, held components 0; returns the sums in.out, in.in.
+  // With x: first the CG step x += alpha dx, in -= alpha din, in the same pass over the atoms.
+  Sums<2> precondition(double *in, double *out, double alpha = 0.0, double *x = nullptr,
+                       const double *dx = nullptr, const double *din = nullptr)
   {
     const double *Bl = Exec::data(block), *m = mdt;
+    const bool step = x != nullptr;
     Sums<2> s;
     exec.sum(
         nlocal,
         SQUEEZE_LAMBDA(const int i, Sums<2> &acc) {
           const double *B = Bl + 6 * i;
-          const double *a = in + 3 * i;
+          double *a = in + 3 * i;
+          if (step)
+            for (int c = 0; c < 3; c++) {
+              x[3 * i + c] += alpha * dx[3 * i + c];
+              a[c] -= alpha * din[3 * i + c];
+            }
           double *o = out + 3 * i;
           o[0] = B[0] * a[0] + B[3] * a[1] + B[4] * a[2];
           o[1] = B[3] * a[0] + B[1] * a[1] + B[5] * a[2];
@@ -865,19 +921,10 @@ template <class Exec, class Comm> class ImplicitSolver {
     while (it < max_cg) {
       ++it;
       comm.forward(D, 3);
-      product(D, Q);
-      Sums<1> dq;
-      exec.sum(
-          n3l, SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += D[k] * Q[k]; }, dq);
-      comm.sum(dq.v, 1);
-      if (!(dq.v[0] > 0.0)) break;
-      const double alpha = rz / dq.v[0];
-      exec.for_each(
-          n3l, SQUEEZE_LAMBDA(const int k) {
-            Pv[k] += alpha * D[k];
-            R[k] -= alpha * Q[k];
-          });
-      s = precondition(R, Z);
+      const double dq = product(D, Q);
+      if (!(dq > 0.0)) break;
+      const double alpha = rz / dq;
+      s = precondition(R, Z, alpha, Pv, D, Q);
       if (std::sqrt(s.v[1]) <= eta * r0) break;
       const double beta = s.v[0] / rz;
       rz = s.v[0];
@@ -887,20 +934,25 @@ template <class Exec, class Comm> class ImplicitSolver {
     return it;
   }
 
-  // Phi(u + alpha w) and its derivative in alpha (u, w with ghosts)
-  void line_values(const double *u, const double *w, double alpha, double &phi, double &dphi)
+  // Phi(u + alpha w) and its derivative in alpha (u, w with ghosts). The pairs' speeds at u are
+  // those gradient(u) left; their rates along w are computed by the first call of a line
+  // (fresh) and kept for its other points.
+  void line_values(const double *u, const double *w, double alpha, double &phi, double &dphi,
+                   bool fresh = false)
   {
     ++passes;
     const ImplicitPair *P = pairs;
     const double *m = mdt, *X = Exec::data(gext);
     const int *A = Exec::data(active);
+    double *L = Exec::data(pair_value);
     Sums<2> sp, sd;
     exec.sum(
         nactive,
         SQUEEZE_LAMBDA(const int t, Sums<2> &acc) {
           const ImplicitPair &qq = P[A[t]];
-          const double dV = pair_approach(qq, w);
-          const double V = qq.vstar + pair_approach(qq, u) + alpha * dV;
+          if (fresh) L[t] = pair_approach(qq, w);
+          const double dV = L[t];
+          const double V = qq.speed + alpha * dV;
           const double F = damper_force(qq.law, V);
           acc.v[0] +=
               qq.weight * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
@@ -940,7 +992,7 @@ template <class Exec, class Comm> class ImplicitSolver {
     const double d0 = s0.v[0];
     if (!(d0 < 0.0)) return 0.0;
     double alpha = 1.0, phi, dphi;
-    line_values(u, Pv, alpha, phi, dphi);
+    line_values(u, Pv, alpha, phi, dphi, true);
     // the full step, where it reaches close to the minimum along the line (|dPhi| at most 0.1 of
     // its start: the strong Wolfe condition; Phi fell, since it still descends there). CG's
     // step on a quadratic Phi ends at the minimum, and stretching it would cost two passes more.

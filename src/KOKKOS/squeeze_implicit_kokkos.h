@@ -19,6 +19,7 @@
 
 #include <cstddef>
 #include <string>
+#include <utility>
 
 namespace squeeze {
 
@@ -30,13 +31,15 @@ template <class DeviceType> struct KokkosExec {
   using Vec = Vector<double>;
   using IVec = Vector<int>;
   template <class T> static T *data(Vector<T> &v) { return v.view.data(); }
-  // n values set to `value`; reallocated only when the size changes (at reneighbouring)
+  // the first n values set to `value`; reallocated only when n outgrows the vector (with room
+  // to spare: the coupled pairs' vectors change size at every solve)
   template <class T> static void assign(Vector<T> &v, std::size_t n, T value)
   {
-    if (v.view.extent(0) != n)
+    if (v.view.extent(0) < n)
       v.view = Kokkos::View<T *, DeviceType>(
-          Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("squeeze:solver")), n);
-    Kokkos::deep_copy(v.view, value);
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("squeeze:solver")),
+          n + n / 4 + 16);
+    Kokkos::deep_copy(Kokkos::subview(v.view, std::make_pair(std::size_t(0), n)), value);
   }
   template <class F> void for_each(int n, const F &f) const
   {
