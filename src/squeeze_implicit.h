@@ -287,8 +287,9 @@ struct SerialExec {
    the members are public: CUDA's device lambdas may not sit in private member functions. */
 // The solver's work vectors, kept by a caller that solves every step (no allocation per solve)
 template <class Exec> struct ImplicitWorkspace {
-  typename Exec::Vec g, p, r, z, d, q, block, pair_value, share, gext, levels, hot, pair_vec;
-  typename Exec::IVec first, incidence, cursor, active, hot_atoms;
+  typename Exec::Vec g, p, r, z, d, q, block, pair_value, share, gext, levels, hot, pair_vec,
+      atom_coupled;
+  typename Exec::IVec first, incidence, cursor, active, hot_atoms, coupled_atoms;
 };
 
 template <class Exec, class Comm> class ImplicitSolver {
@@ -303,7 +304,8 @@ template <class Exec, class Comm> class ImplicitSolver {
       p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), block(work.block),
       pair_value(work.pair_value), share(work.share), gext(work.gext), levels(work.levels),
       hot(work.hot), pair_vec(work.pair_vec), first(work.first), incidence(work.incidence),
-      cursor(work.cursor), active(work.active), hot_atoms(work.hot_atoms)
+      cursor(work.cursor), active(work.active), hot_atoms(work.hot_atoms), atom_coupled(work.atom_coupled),
+      coupled_atoms(work.coupled_atoms)
   {
   }
 
@@ -495,16 +497,25 @@ template <class Exec, class Comm> class ImplicitSolver {
     Exec::assign(p, n3, 0.0);
     Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
     const int *A = Exec::data(active);
-    // the guess or zero (v = v*), whichever has the lower Phi: both in one pass
+    find_coupled_atoms(u);
+    const int *CA = Exec::data(coupled_atoms);
+    // One pass for three things. The guess or zero (v = v*) for the coupled atoms, whichever has
+    // the lower Phi. The speed scale of the scene: RMS over the pairs of the approach speeds that
+    // v* and u give. Whether Phi is quadratic (every coupled damper linear, n = 1; the guard is
+    // piecewise quadratic): the Newton system is Phi's own, and one CG solve to the tolerance
+    // ends the solve, where inexact Newton steps (CG to sqrt of the residual) would each pay a
+    // gradient and a line search more.
+    bool quadratic = false;
     {
       ++passes;
       const ImplicitPair *P = pairs;
       const double *m = mdt, *X = Exec::data(gext);
-      Sums<2> sp;
+      // Phi(guess), Phi(0), speeds^2 with the guess and with zero, speeds, nonlinear dampers
+      Sums<6> sp;
       Sums<1> sd;
       exec.sum(
           nactive,
-          SQUEEZE_LAMBDA(const int t, Sums<2> &acc) {
+          SQUEEZE_LAMBDA(const int t, Sums<6> &acc) {
             const ImplicitPair &qq = P[A[t]];
             const double V = qq.vstar + pair_approach(qq, u), V0 = qq.vstar;
             const double F = damper_force(qq.law, V), F0 = damper_force(qq.law, V0);
@@ -512,52 +523,31 @@ template <class Exec, class Comm> class ImplicitSolver {
                 qq.weight * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
             acc.v[1] +=
                 qq.weight * (damper_potential_from_force(qq.law, V0, F0) + guard_potential(qq, V0));
+            acc.v[2] += qq.weight * (qq.vstar * qq.vstar + V * V);
+            acc.v[3] += qq.weight * (qq.vstar * qq.vstar + V0 * V0);
+            acc.v[4] += 2.0 * qq.weight;
+            if (qq.law.n != 1.0) acc.v[5] += 1.0;
           },
           sp);
       exec.sum(
-          3 * nlocal,
-          SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
-            if (m[k] != 0.0) acc.v[0] += (0.5 * m[k] * u[k] + X[k]) * u[k];
+          ncoupled_own,
+          SQUEEZE_LAMBDA(const int h, Sums<1> &acc) {
+            for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++)
+              if (m[k] != 0.0) acc.v[0] += (0.5 * m[k] * u[k] + X[k]) * u[k];
           },
           sd);
-      double phi[2] = {sp.v[0] + sd.v[0], sp.v[1]};    // Phi(guess), Phi(0)
-      comm.sum(phi, 2);
-      if (phi[1] < phi[0])
+      sp.v[0] += sd.v[0];
+      comm.sum(sp.v, 6);
+      const bool zero = sp.v[1] < sp.v[0];
+      if (zero)
         exec.for_each(
-            static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] = 0.0; });
-    }
-    // speed scale of the scene: RMS over the pairs of the approach speeds that v* and u give
-    {
-      const ImplicitPair *P = pairs;
-      Sums<2> s;
-      exec.sum(
-          nactive,
-          SQUEEZE_LAMBDA(const int t, Sums<2> &acc) {
-            const ImplicitPair &q = P[A[t]];
-            const double V = q.vstar + pair_approach(q, u);
-            acc.v[0] += q.weight * (q.vstar * q.vstar + V * V);
-            acc.v[1] += 2.0 * q.weight;
-          },
-          s);
-      comm.sum(s.v, 2);
-      speed_floor = s.v[1] > 0.0 ? 1e-3 * std::sqrt(s.v[0] / s.v[1]) : 0.0;
+            ncoupled_all, SQUEEZE_LAMBDA(const int h) {
+              for (int c = 0; c < 3; c++) u[3 * CA[h] + c] = 0.0;
+            });
+      const double speeds2 = zero ? sp.v[3] : sp.v[2];
+      speed_floor = sp.v[4] > 0.0 ? 1e-3 * std::sqrt(speeds2 / sp.v[4]) : 0.0;
       last_residual = 1.0;
-    }
-    // Phi quadratic (every coupled damper linear, n = 1; the guard is piecewise quadratic): the
-    // Newton system is Phi's own, and one CG solve to the tolerance ends the solve, where inexact
-    // Newton steps (CG to sqrt of the residual) would each pay a gradient and a line search more
-    bool quadratic = false;
-    {
-      const ImplicitPair *P = pairs;
-      Sums<1> nonlinear;
-      exec.sum(
-          nactive,
-          SQUEEZE_LAMBDA(const int t, Sums<1> &acc) {
-            if (P[A[t]].law.n != 1.0) acc.v[0] += 1.0;
-          },
-          nonlinear);
-      comm.sum(nonlinear.v, 1);
-      quadratic = nonlinear.v[0] == 0.0;
+      quadratic = sp.v[5] == 0.0;
     }
     for (int round = 0; round <= set.max_guard; ++round) {
       st.guard_rounds = round;
@@ -622,6 +612,15 @@ template <class Exec, class Comm> class ImplicitSolver {
   // where it is pair active[t]'s i and 2 t + 1 where it is its j and the pair adds to j (to_j),
   // in pair order; active[0 .. nactive): the coupled pairs, whose loops these are
   IVec &first, &incidence, &cursor, &active, &hot_atoms;
+  // The atoms of the coupled pairs, on any rank (flag per atom, owned and ghost): the loops over
+  // atoms and degrees of freedom run over these, coupled_atoms[0 .. ncoupled_own) owned, then
+  // [ncoupled_own .. ncoupled_all) ghosts. Every other atom's Phi terms are m u^2 / (2 dt) + X u
+  // alone, so its u = -X dt / m, set once; near tau_min, where few pairs are coupled, the CG
+  // passes then cost what their pairs cost, not what all atoms do.
+  Vec &atom_coupled;
+  IVec &coupled_atoms;
+  int ncoupled_own = 0, ncoupled_all = 0;
+  double uncoupled_sq = 0.0;    // sum of X^2 over the other atoms' free degrees of freedom
   int nactive = 0;
   int passes = 0;
 
@@ -684,6 +683,73 @@ template <class Exec, class Comm> class ImplicitSolver {
           IJ[2 * t + 1] = q.j;
         });
   }
+  // the atoms of the coupled pairs, and every other atom's u; u's ghosts forwarded. Where most
+  // pairs are coupled, nearly every atom is one of theirs, and the list is all atoms (without the
+  // three communications that finding them costs).
+  void find_coupled_atoms(double *u)
+  {
+    Exec::assign(coupled_atoms, static_cast<std::size_t>(nall), 0);
+    int *CA = Exec::data(coupled_atoms);
+    const ImplicitPair *P = pairs;
+    const int *A = Exec::data(active);
+    Sums<1> coupled, all;
+    exec.sum(
+        nactive, SQUEEZE_LAMBDA(const int t, Sums<1> &acc) { acc.v[0] += P[A[t]].weight; },
+        coupled);
+    exec.sum(
+        npairs, SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += P[k].weight; }, all);
+    double counts[2] = {coupled.v[0], all.v[0]};
+    comm.sum(counts, 2);
+    uncoupled_sq = 0.0;
+    if (counts[0] > 0.5 * counts[1]) {
+      exec.for_each(
+          nall, SQUEEZE_LAMBDA(const int a) { CA[a] = a; });
+      ncoupled_own = nlocal;
+      ncoupled_all = nall;
+      return;
+    }
+    Exec::assign(atom_coupled, static_cast<std::size_t>(nall), 0.0);
+    double *Fl = Exec::data(atom_coupled);
+    const int *F = Exec::data(first);
+    // an atom's own lists, then its ghosts' on every rank (newton off: its owner holds all of
+    // its pairs, also those with a ghost)
+    exec.for_each(
+        nall, SQUEEZE_LAMBDA(const int a) { Fl[a] = F[a + 1] > F[a] ? 1.0 : 0.0; });
+    comm.reverse(Fl, 1);
+    comm.forward(Fl, 1);
+    ncoupled_own = exec.scan(
+        nlocal, SQUEEZE_LAMBDA(const int i, int &partial, const bool final) {
+          if (!(Fl[i] > 0.0)) return;
+          if (final) CA[partial] = i;
+          partial += 1;
+        });
+    const int own = ncoupled_own, nl = nlocal;
+    ncoupled_all = own + exec.scan(
+                             nall - nlocal,
+                             SQUEEZE_LAMBDA(const int h, int &partial, const bool final) {
+                               if (!(Fl[nl + h] > 0.0)) return;
+                               if (final) CA[own + partial] = nl + h;
+                               partial += 1;
+                             });
+    const double *m = mdt, *X = Exec::data(gext);
+    Sums<1> sq;
+    exec.sum(
+        nlocal,
+        SQUEEZE_LAMBDA(const int i, Sums<1> &acc) {
+          if (Fl[i] > 0.0) return;
+          for (int c = 0; c < 3; c++) {
+            const int k = 3 * i + c;
+            if (m[k] == 0.0) continue;
+            u[k] = -X[k] / m[k];
+            acc.v[0] += X[k] * X[k];
+          }
+        },
+        sq);
+    comm.sum(sq.v, 1);
+    uncoupled_sq = sq.v[0];
+    comm.forward(u, 3);
+  }
+
   double speed_floor = 0.0;      // n < 1: the Newton matrix takes dF/dV at no lower speed (times
   double last_residual = 1.0;    // the relative residual of the last iterate)
 
@@ -728,9 +794,10 @@ template <class Exec, class Comm> class ImplicitSolver {
           for (int c = 0; c < 3; c++) T[3 * t + c] = q.force * q.e[c];
         });
     // -sum of the pair forces on each atom (+e on i, -e on j)
-    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    const int *F = Exec::data(first), *I = Exec::data(incidence), *CA = Exec::data(coupled_atoms);
     exec.for_each(
-        nall, SQUEEZE_LAMBDA(const int a) {
+        ncoupled_all, SQUEEZE_LAMBDA(const int h) {
+          const int a = CA[h];
           double sum[3] = {0.0, 0.0, 0.0};
           for (int x = F[a]; x < F[a + 1]; x++) {
             const double *fe = T + 3 * (I[x] >> 1);
@@ -745,21 +812,26 @@ template <class Exec, class Comm> class ImplicitSolver {
     const double *m = mdt, *X = Exec::data(gext);
     Sums<3> norms;    // |g|^2, |m u / dt|^2, |pair forces|^2
     exec.sum(
-        3 * nlocal,
-        SQUEEZE_LAMBDA(const int k, Sums<3> &acc) {
-          if (m[k] == 0.0) {
-            G[k] = 0.0;
-            return;
+        ncoupled_own,
+        SQUEEZE_LAMBDA(const int h, Sums<3> &acc) {
+          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) {
+            if (m[k] == 0.0) {
+              G[k] = 0.0;
+              continue;
+            }
+            const double inertia = m[k] * u[k];
+            const double pair_forces = G[k] + X[k];
+            acc.v[1] += inertia * inertia;
+            acc.v[2] += pair_forces * pair_forces;
+            G[k] = pair_forces + inertia;
+            acc.v[0] += G[k] * G[k];
           }
-          const double inertia = m[k] * u[k];
-          const double pair_forces = G[k] + X[k];
-          acc.v[1] += inertia * inertia;
-          acc.v[2] += pair_forces * pair_forces;
-          G[k] = pair_forces + inertia;
-          acc.v[0] += G[k] * G[k];
         },
         norms);
     comm.sum(norms.v, 3);
+    // the other atoms: g = 0, m u / dt = -X, pair forces X
+    norms.v[1] += uncoupled_sq;
+    norms.v[2] += uncoupled_sq;
     if (norms.v[0] == 0.0) return 0.0;
     return std::sqrt(norms.v[0]) / (std::sqrt(norms.v[1]) + std::sqrt(norms.v[2]));
   }
@@ -780,9 +852,10 @@ template <class Exec, class Comm> class ImplicitSolver {
           const double S = -e[3] * approach;    // slope * (w_i - w_j) . e
           for (int c = 0; c < 3; c++) T[3 * t + c] = S * e[c];
         });
-    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    const int *F = Exec::data(first), *I = Exec::data(incidence), *CA = Exec::data(coupled_atoms);
     exec.for_each(
-        nall, SQUEEZE_LAMBDA(const int a) {
+        ncoupled_all, SQUEEZE_LAMBDA(const int h) {
+          const int a = CA[h];
           double sum[3] = {0.0, 0.0, 0.0};
           for (int x = F[a]; x < F[a + 1]; x++) {
             const double *se = T + 3 * (I[x] >> 1);
@@ -796,10 +869,12 @@ template <class Exec, class Comm> class ImplicitSolver {
     comm.reverse(out, 3);
     Sums<1> dot;
     exec.sum(
-        3 * nlocal,
-        SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
-          out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k];
-          acc.v[0] += w[k] * out[k];
+        ncoupled_own,
+        SQUEEZE_LAMBDA(const int h, Sums<1> &acc) {
+          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) {
+            out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k];
+            acc.v[0] += w[k] * out[k];
+          }
         },
         dot);
     comm.sum(dot.v, 1);
@@ -812,9 +887,10 @@ template <class Exec, class Comm> class ImplicitSolver {
     Exec::assign(block, 6 * static_cast<std::size_t>(nall), 0.0);
     double *Bl = Exec::data(block);
     const double *H = Exec::data(hot);
-    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    const int *F = Exec::data(first), *I = Exec::data(incidence), *CA = Exec::data(coupled_atoms);
     exec.for_each(
-        nall, SQUEEZE_LAMBDA(const int a) {
+        ncoupled_all, SQUEEZE_LAMBDA(const int h) {
+          const int a = CA[h];
           double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
           for (int x = F[a]; x < F[a + 1]; x++) {
             const double *e = H + 4 * (I[x] >> 1);
@@ -827,7 +903,7 @@ template <class Exec, class Comm> class ImplicitSolver {
     comm.reverse(Bl, 6);
     const double *m = mdt;
     exec.for_each(
-        nlocal, SQUEEZE_LAMBDA(const int i) { invert_block(Bl + 6 * i, m + 3 * i); });
+        ncoupled_own, SQUEEZE_LAMBDA(const int h) { invert_block(Bl + 6 * CA[h], m + 3 * CA[h]); });
   }
 
   // one atom's block B (xx yy zz xy xz yz) plus its masses w, replaced by its inverse
@@ -868,11 +944,13 @@ template <class Exec, class Comm> class ImplicitSolver {
                        const double *dx = nullptr, const double *din = nullptr)
   {
     const double *Bl = Exec::data(block), *m = mdt;
+    const int *CA = Exec::data(coupled_atoms);
     const bool step = x != nullptr;
     Sums<2> s;
     exec.sum(
-        nlocal,
-        SQUEEZE_LAMBDA(const int i, Sums<2> &acc) {
+        ncoupled_own,
+        SQUEEZE_LAMBDA(const int h, Sums<2> &acc) {
+          const int i = CA[h];
           const double *B = Bl + 6 * i;
           double *a = in + 3 * i;
           if (step)
@@ -899,7 +977,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   int newton_direction(double eta, int max_cg)
   {
     const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
-    const int n3l = 3 * nlocal;
+    const int *CA = Exec::data(coupled_atoms);
     build_preconditioner();
     Exec::assign(r, n3, 0.0);
     Exec::assign(z, n3, 0.0);
@@ -910,13 +988,17 @@ template <class Exec, class Comm> class ImplicitSolver {
            *Pv = Exec::data(p);
     const double *G = Exec::data(g);
     exec.for_each(
-        n3l, SQUEEZE_LAMBDA(const int k) { R[k] = -G[k]; });
+        ncoupled_own, SQUEEZE_LAMBDA(const int h) {
+          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) R[k] = -G[k];
+        });
     Sums<2> s = precondition(R, Z);
     double rz = s.v[0];
     const double r0 = std::sqrt(s.v[1]);
     if (r0 == 0.0) return 0;
     exec.for_each(
-        n3l, SQUEEZE_LAMBDA(const int k) { D[k] = Z[k]; });
+        ncoupled_own, SQUEEZE_LAMBDA(const int h) {
+          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) D[k] = Z[k];
+        });
     int it = 0;
     while (it < max_cg) {
       ++it;
@@ -929,7 +1011,9 @@ template <class Exec, class Comm> class ImplicitSolver {
       const double beta = s.v[0] / rz;
       rz = s.v[0];
       exec.for_each(
-          n3l, SQUEEZE_LAMBDA(const int k) { D[k] = Z[k] + beta * D[k]; });
+          ncoupled_own, SQUEEZE_LAMBDA(const int h) {
+            for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) D[k] = Z[k] + beta * D[k];
+          });
     }
     return it;
   }
@@ -959,13 +1043,16 @@ template <class Exec, class Comm> class ImplicitSolver {
           acc.v[1] += qq.weight * (F + guard_force(qq, V)) * dV;
         },
         sp);
+    const int *CA = Exec::data(coupled_atoms);
     exec.sum(
-        3 * nlocal,
-        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
-          if (m[k] == 0.0) return;
-          const double uk = u[k] + alpha * w[k];
-          acc.v[0] += (0.5 * m[k] * uk + X[k]) * uk;    // with the explicit pairs' loads
-          acc.v[1] += (m[k] * uk + X[k]) * w[k];
+        ncoupled_own,
+        SQUEEZE_LAMBDA(const int h, Sums<2> &acc) {
+          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) {
+            if (m[k] == 0.0) continue;
+            const double uk = u[k] + alpha * w[k];
+            acc.v[0] += (0.5 * m[k] * uk + X[k]) * uk;    // with the explicit pairs' loads
+            acc.v[1] += (m[k] * uk + X[k]) * w[k];
+          }
         },
         sd);
     double s[2] = {sp.v[0] + sd.v[0], sp.v[1] + sd.v[1]};
@@ -985,9 +1072,14 @@ template <class Exec, class Comm> class ImplicitSolver {
   {
     // the slope at 0 is grad Phi . p (g is the gradient at u); Phi(u) only where Armijo needs it
     const double *G = Exec::data(g), *Pv = Exec::data(p);
+    const int *CA = Exec::data(coupled_atoms);
     Sums<1> s0;
     exec.sum(
-        3 * nlocal, SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += G[k] * Pv[k]; }, s0);
+        ncoupled_own,
+        SQUEEZE_LAMBDA(const int h, Sums<1> &acc) {
+          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) acc.v[0] += G[k] * Pv[k];
+        },
+        s0);
     comm.sum(s0.v, 1);
     const double d0 = s0.v[0];
     if (!(d0 < 0.0)) return 0.0;
