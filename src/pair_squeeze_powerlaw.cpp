@@ -439,7 +439,7 @@ void PairSqueezePowerlaw::find_held_atoms()
 
 // The solver's pairs from the neighbour list (squeeze::implicit_pair: frozen geometry, damper
 // law, v* approach speed, gap guard)
-template <FormKind KIND> void PairSqueezePowerlaw::build_implicit_pairs()
+template <FormKind KIND, squeeze::PowKind P> void PairSqueezePowerlaw::build_implicit_pairs()
 {
   const double *const *const x = atom->x;
   const double *const radius = atom->radius;
@@ -465,7 +465,7 @@ template <FormKind KIND> void PairSqueezePowerlaw::build_implicit_pairs()
       // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
       const double mu = squeeze::implicit_reduced_mass(
           mass_of(i), mass_of(j), accel[4 * i + 3] != 0.0, accel[4 * j + 3] != 0.0);
-      squeeze::ImplicitPair q = squeeze::implicit_pair<KIND>(
+      squeeze::ImplicitPair q = squeeze::implicit_pair<KIND, P>(
           p, del, std::sqrt(rsq), radius[i], radius[j], &vstar[3 * i], &vstar[3 * j], mu, dt);
       q.i = i;
       q.j = j;
@@ -514,19 +514,33 @@ void PairSqueezePowerlaw::stable_step(int vflag)
   }
   switch (kind) {
     case FormKind::OCTAVE:
-      build_implicit_pairs<FormKind::OCTAVE>();
+      // the specialised powers for OCTAVE, as the Kokkos style takes them (the same pairs)
+      switch (pow_kind) {
+        case squeeze::PowKind::HALF:
+          build_implicit_pairs<FormKind::OCTAVE, squeeze::PowKind::HALF>();
+          break;
+        case squeeze::PowKind::ONE:
+          build_implicit_pairs<FormKind::OCTAVE, squeeze::PowKind::ONE>();
+          break;
+        case squeeze::PowKind::THREE_HALVES:
+          build_implicit_pairs<FormKind::OCTAVE, squeeze::PowKind::THREE_HALVES>();
+          break;
+        case squeeze::PowKind::GENERAL:
+          build_implicit_pairs<FormKind::OCTAVE, squeeze::PowKind::GENERAL>();
+          break;
+      }
       break;
     case FormKind::A5:
-      build_implicit_pairs<FormKind::A5>();
+      build_implicit_pairs<FormKind::A5, squeeze::PowKind::GENERAL>();
       break;
     case FormKind::A4:
-      build_implicit_pairs<FormKind::A4>();
+      build_implicit_pairs<FormKind::A4, squeeze::PowKind::GENERAL>();
       break;
     case FormKind::B3:
-      build_implicit_pairs<FormKind::B3>();
+      build_implicit_pairs<FormKind::B3, squeeze::PowKind::GENERAL>();
       break;
     case FormKind::EXACT:
-      build_implicit_pairs<FormKind::EXACT>();
+      build_implicit_pairs<FormKind::EXACT, squeeze::PowKind::GENERAL>();
       break;
   }
 

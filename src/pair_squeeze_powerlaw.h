@@ -109,7 +109,7 @@ class PairSqueezePowerlaw : public Pair {
   std::vector<std::pair<int, int>> set_groups;    // (groupbit, components set)
   void find_holding_fixes();
   void find_held_atoms();
-  template <squeeze::FormKind KIND> void build_implicit_pairs();
+  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs();
   // solver statistics since the last report
   long stat_solves, stat_newton, stat_cg, stat_unconverged, stat_guard, stat_passes;
   int stat_newton_max, warned_unconverged;

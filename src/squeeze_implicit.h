@@ -185,11 +185,13 @@ SQUEEZE_FUNCTION double guard_potential(const ImplicitPair &p, double V)
 SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, double mu,
                                      double dt)
 {
-  p.k_cap = 1e12 * mu / dt;
+  // one division (hoisted out of a loop over pairs with the same dt), not four per pair
+  const double per_dt = 1.0 / dt;
+  p.k_cap = 1e12 * mu * per_dt;
   if (gap > floor) {
-    p.v_max = (gap - 0.75 * floor) / dt;
-    p.v_accept = (gap - 0.5 * floor) / dt;
-    p.rho = 100.0 * mu / dt;
+    p.v_max = (gap - 0.75 * floor) * per_dt;
+    p.v_accept = (gap - 0.5 * floor) * per_dt;
+    p.rho = 100.0 * mu * per_dt;
   }
 }
 
@@ -483,9 +485,13 @@ template <class Exec, class Comm> class ImplicitSolver {
   // slope dF/dV (n times the secant for n > 1; the slope at V = 0)
   static SQUEEZE_FUNCTION double explicit_rate(const DamperLaw &L, double V)
   {
-    const double s = std::fabs(V), slope = damper_slope(L, V);
-    const double secant = s > 0.0 ? std::fabs(damper_force(L, V)) / s : slope;
-    return secant > slope ? secant : slope;
+    const double s = std::fabs(V);
+    if (s < L.vreg) return L.lin;    // the linear law: secant = slope
+    if (!(s > 0.0)) return damper_slope(L, V);
+    // the larger of A s^n / s and n A s^n / s, with one power (as damper_force and damper_slope
+    // round them)
+    const double power = damper_pow(s, L.n);
+    return L.n > 1.0 ? L.n * L.A * power / s : L.A * power / s;
   }
   static SQUEEZE_FUNCTION double fmax_(double a, double b) { return a > b ? a : b; }
 

@@ -147,8 +147,9 @@ SQUEEZE_FUNCTION double mass_share(double m, double z)
 }
 
 // Stable mode (squeeze_implicit.h): the pair's damper at its frozen gap, F = A |V|^n above vreg.
-// A is the force at unit approach speed of the plain power law; geo gets the geometry.
-template <FormKind KIND>
+// A is the force at unit approach speed of the plain power law; geo gets the geometry. P must
+// match p.n (or GENERAL).
+template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, double radi,
                                                 double radj, PairGeometry &geo)
 {
@@ -159,8 +160,10 @@ SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, d
   geo.floor = p.smin > SMIN_FLOOR * R ? p.smin : SMIN_FLOOR * R;
   const double s0 = geo.gap > geo.floor ? geo.gap : geo.floor;
   const double B = p.film_abs + p.film_rel * R;
-  const double f = pair_film_integral<KIND>(p.form, (B / s0) * (B / R));
-  return squeeze_force<PowKind::GENERAL>(p.prefactor, f, 1.0, 0.0, p.n, B, s0);
+  // c as pair_force() has it, 1 / s0 shared with geometric_factor()
+  const double inv_s0 = 1.0 / s0;
+  const double f = pair_film_integral<KIND>(p.form, (B * inv_s0) * (B / R));
+  return squeeze_force<P>(p.prefactor, f, 1.0, 0.0, p.n, B, s0);
 }
 
 // Stable mode: the reduced mass that scales a pair's guard and Newton cap; a held atom (infinite
@@ -175,14 +178,14 @@ SQUEEZE_FUNCTION double implicit_reduced_mass(double mi, double mj, bool held_i,
 // The caller sets i, j, to_j and weight, which depend on its neighbour list. No cap of vreg
 // auto: the implicit step needs none, and the cap, which depends on dt, would bias the force; an
 // explicit vreg is kept.
-template <FormKind KIND>
+template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION ImplicitPair implicit_pair(const PairParams &p, const double *del, double r,
                                             double radi, double radj, const double *vstar_i,
                                             const double *vstar_j, double mu, double dt)
 {
   ImplicitPair q;
   PairGeometry geo;
-  const double A = pair_damper_coefficient<KIND>(p, r, radi, radj, geo);
+  const double A = pair_damper_coefficient<KIND, P>(p, r, radi, radj, geo);
   for (int d = 0; d < 3; d++) q.e[d] = del[d] * geo.rinv;
   q.law = damper_law(A, p.n, p.vreg);
   q.vstar = 0.0;

@@ -1,5 +1,6 @@
-# Runs in.mpi-stable (stable yes) on 1, 2 and 4 MPI ranks, newton on and off, for n = 0.5 and 1.5,
-# and with -DKOKKOS=ON also squeeze/powerlaw/kk (1 and 2 threads, a full list with newton off,
+# Runs in.mpi-stable (stable yes) on 1, 2 and 4 MPI ranks, newton on and off, for n = 0.5 and 1.5
+# at dt = 0.05 (most pairs coupled) and n = 1 at dt = 0.01 (1.4 tau_min: about 12% coupled, so the
+# solver's loops run over the coupled pairs' atoms, found across the ranks), and with -DKOKKOS=ON also squeeze/powerlaw/kk (1 and 2 threads, a full list with newton off,
 # 2 ranks): final positions and velocities within 1e-9 of the CPU style on 1 rank (the solver
 # tolerance is 1e-13), and tau_min from compute pair the same in every run to 1e-7 (it was
 # summed over the ranks).
@@ -18,7 +19,10 @@ if(KOKKOS)
        "kk-t2-full.off|1|off|-k,on,t,2,-sf,kk,-pk,kokkos,newton,off,neigh,full"
        "kk-2ranks.on|2|on|-k,on,t,1,-sf,kk")
 endif()
-foreach(n 0.5 1.5)
+foreach(_case "0.5|0.05" "1.5|0.05" "1|0.01")
+  string(REPLACE "|" ";" _case "${_case}")
+  list(GET _case 0 n)
+  list(GET _case 1 dt)
   foreach(_run ${_runs})
     string(REPLACE "," ";" _fields "${_run}")
     string(REPLACE "|" ";" _fields "${_fields}")
@@ -32,7 +36,7 @@ foreach(n 0.5 1.5)
     endif()
     execute_process(COMMAND ${MPIEXEC} --oversubscribe --allow-run-as-root -np ${np} ${LMP} ${extra} -in ${DECK}
                             -log ${WORK}/log.${n}.${run} -screen none -var out ${WORK}/stable
-                            -var newton ${newton} -var n ${n} -var dump ${WORK}/state.${n}.${run}
+                            -var newton ${newton} -var n ${n} -var dt ${dt} -var dump ${WORK}/state.${n}.${run}
                             -var tau ${WORK}/tau.${n}.${run}
                     WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc)
     if(NOT rc EQUAL 0)

@@ -658,16 +658,29 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::stable_s
   k_params.template sync<DeviceType>();
   switch (form_kind()) {
     case FormKind::OCTAVE:
-      build_implicit_pairs_kk<FormKind::OCTAVE>();
+      switch (pow_kind) {
+        case PowKind::HALF:
+          build_implicit_pairs_kk<FormKind::OCTAVE, PowKind::HALF>();
+          break;
+        case PowKind::ONE:
+          build_implicit_pairs_kk<FormKind::OCTAVE, PowKind::ONE>();
+          break;
+        case PowKind::THREE_HALVES:
+          build_implicit_pairs_kk<FormKind::OCTAVE, PowKind::THREE_HALVES>();
+          break;
+        case PowKind::GENERAL:
+          build_implicit_pairs_kk<FormKind::OCTAVE, PowKind::GENERAL>();
+          break;
+      }
       break;
     case FormKind::A5:
-      build_implicit_pairs_kk<FormKind::A5>();
+      build_implicit_pairs_kk<FormKind::A5, PowKind::GENERAL>();
       break;
     case FormKind::A4:
-      build_implicit_pairs_kk<FormKind::A4>();
+      build_implicit_pairs_kk<FormKind::A4, PowKind::GENERAL>();
       break;
     case FormKind::B3:
-      build_implicit_pairs_kk<FormKind::B3>();
+      build_implicit_pairs_kk<FormKind::B3, PowKind::GENERAL>();
       break;
     case FormKind::EXACT:    // refused by init_style()
       break;
@@ -688,7 +701,7 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::stable_s
 // (squeeze::implicit_pair). A full list holds a pair of owned atoms twice; the solve takes it
 // from its lower index.
 template <class DeviceType>
-template <FormKind KIND>
+template <FormKind KIND, PowKind P>
 void PairSqueezePowerlawKokkos<DeviceType>::build_implicit_pairs_kk()
 {
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
@@ -757,7 +770,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::build_implicit_pairs_kk()
           // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
           const double mu = squeeze::implicit_reduced_mass(m_(i), m_(j), accel_(4 * i + 3) != 0.0,
                                                            accel_(4 * j + 3) != 0.0);
-          squeeze::ImplicitPair q = squeeze::implicit_pair<KIND>(
+          squeeze::ImplicitPair q = squeeze::implicit_pair<KIND, P>(
               p, del, sqrt(rsq), radius_(i), radius_(j), &vstar_(3 * i), &vstar_(3 * j), mu, dt);
           q.i = i;
           q.j = j;

@@ -243,7 +243,7 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   // public: CUDA's device lambdas may not sit in protected member functions
   void count_partners_kk();
   void stable_step(int vflag) override;
-  template <squeeze::FormKind KIND> void build_implicit_pairs_kk();
+  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs_kk();
   void implicit_forces_kk(int vflag);
   // a per-atom array in DeviceType's memory through the CPU class's ghost communication
   void comm_device_array(double *data, int width, bool forward);
