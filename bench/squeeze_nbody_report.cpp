@@ -10,7 +10,8 @@
    2. Cost: a random periodic suspension of 1000 spheres (K = 1, smin 0.01, vreg 0), wall time
       per step of the plain mode at dt = 0.5 tau_min and of the stable mode at dt = 0.5, 10 and
       100 tau_min (tau_min at the start). Goal: a stable step at most 3x a plain step.
-   Prints CSV blocks; `bash bench/stability-report.sh` runs it; `--cost`: the cost block alone. */
+   Prints CSV blocks; `bash bench/stability-report.sh` runs it; `--cost [STEPS]`: the cost block
+   alone (20 steps per run unless STEPS). */
 
 #include "squeeze_coeffs.h"
 
@@ -18,6 +19,7 @@
 #include "nbody_step.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <mpi.h>
 #include <string>
@@ -84,6 +86,8 @@ int main(int argc, char **argv)
   const std::string option = argc > 1 ? argv[1] : "";
   const bool quick = option == "--quick";
   const bool cost_only = option == "--cost";    // the cost block alone (20 steps per run)
+  // --cost STEPS: that many steps per run (the n = 0.5 scene, vreg 0, stiffens as it slows)
+  const int cost_steps = cost_only && argc > 2 ? std::atoi(argv[2]) : 20;
   const auto file =
       squeeze::read_coeff_file(std::string(SQUEEZE_POTENTIALS_DIR) + "/squeeze-default.sqz");
   std::vector<squeeze::FilmFormStore> stores;
@@ -132,7 +136,7 @@ int main(int argc, char **argv)
   for (double n : {0.5, 1.0, 1.5}) {
     double tau = 0.0;
     suspension_step(n, "", 1e-3, 0, &tau);
-    const int steps = quick || cost_only ? 20 : 100;
+    const int steps = cost_only ? cost_steps : (quick ? 20 : 100);
     const double plain = suspension_step(n, "", 0.5 * tau, steps, nullptr);
     std::printf("%.1f,plain,0.5,%.3e,1\n", n, plain);
     for (double ratio : {0.5, 10.0, 100.0}) {

@@ -504,7 +504,6 @@ template <class Exec, class Comm> class ImplicitSolver {
     Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
     const int *A = Exec::data(active);
     find_coupled_atoms(u);
-    const int *CA = Exec::data(coupled_atoms);
     // One pass for three things. The guess or zero (v = v*) for the coupled atoms, whichever has
     // the lower Phi. The speed scale of the scene: RMS over the pairs of the approach speeds that
     // v* and u give. Whether Phi is quadratic (every coupled damper linear, n = 1; the guard is
@@ -535,20 +534,18 @@ template <class Exec, class Comm> class ImplicitSolver {
             if (qq.law.n != 1.0) acc.v[5] += 1.0;
           },
           sp);
-      exec.sum(
-          ncoupled_own,
-          SQUEEZE_LAMBDA(const int h, Sums<1> &acc) {
-            for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++)
-              if (m[k] != 0.0) acc.v[0] += (0.5 * m[k] * u[k] + X[k]) * u[k];
+      dofs_sum(
+          SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
+            if (m[k] != 0.0) acc.v[0] += (0.5 * m[k] * u[k] + X[k]) * u[k];
           },
           sd);
       sp.v[0] += sd.v[0];
       comm.sum(sp.v, 6);
       const bool zero = sp.v[1] < sp.v[0];
       if (zero)
-        exec.for_each(
-            ncoupled_all, SQUEEZE_LAMBDA(const int h) {
-              for (int c = 0; c < 3; c++) u[3 * CA[h] + c] = 0.0;
+        atoms_for_each(
+            true, SQUEEZE_LAMBDA(const int a) {
+              for (int c = 0; c < 3; c++) u[3 * a + c] = 0.0;
             });
       const double speeds2 = zero ? sp.v[3] : sp.v[2];
       speed_floor = sp.v[4] > 0.0 ? 1e-3 * std::sqrt(speeds2 / sp.v[4]) : 0.0;
@@ -626,6 +623,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   Vec &atom_coupled;
   IVec &coupled_atoms;
   int ncoupled_own = 0, ncoupled_all = 0;
+  bool all_atoms = true;    // the list is every atom: the loops run over index ranges
   double uncoupled_sq = 0.0;    // sum of X^2 over the other atoms' free degrees of freedom
   int nactive = 0;
   int passes = 0;
@@ -689,13 +687,55 @@ template <class Exec, class Comm> class ImplicitSolver {
           IJ[2 * t + 1] = q.j;
         });
   }
+  // Loops over the solve's atoms, f(a): owned, or owned and ghost; sums over the owned ones; and
+  // loops and sums over their degrees of freedom, f(k). Over all atoms they are the plain index
+  // ranges, as contiguous (and vectorisable) as without the list.
+  template <class F> void atoms_for_each(bool ghosts, const F &f)
+  {
+    if (all_atoms) return exec.for_each(ghosts ? nall : nlocal, f);
+    const int *CA = Exec::data(coupled_atoms);
+    exec.for_each(
+        ghosts ? ncoupled_all : ncoupled_own, SQUEEZE_LAMBDA(const int h) { f(CA[h]); });
+  }
+  template <class S, class F> void atoms_sum(const F &f, S &s)
+  {
+    if (all_atoms) return exec.sum(nlocal, f, s);
+    const int *CA = Exec::data(coupled_atoms);
+    exec.sum(
+        ncoupled_own, SQUEEZE_LAMBDA(const int h, S &acc) { f(CA[h], acc); }, s);
+  }
+  template <class F> void dofs_for_each(const F &f)
+  {
+    if (all_atoms) return exec.for_each(3 * nlocal, f);
+    const int *CA = Exec::data(coupled_atoms);
+    exec.for_each(
+        ncoupled_own, SQUEEZE_LAMBDA(const int h) {
+          const int k = 3 * CA[h];
+          f(k);
+          f(k + 1);
+          f(k + 2);
+        });
+  }
+  template <class S, class F> void dofs_sum(const F &f, S &s)
+  {
+    if (all_atoms) return exec.sum(3 * nlocal, f, s);
+    const int *CA = Exec::data(coupled_atoms);
+    exec.sum(
+        ncoupled_own,
+        SQUEEZE_LAMBDA(const int h, S &acc) {
+          const int k = 3 * CA[h];
+          f(k, acc);
+          f(k + 1, acc);
+          f(k + 2, acc);
+        },
+        s);
+  }
+
   // the atoms of the coupled pairs, and every other atom's u; u's ghosts forwarded. Where most
-  // pairs are coupled, nearly every atom is one of theirs, and the list is all atoms (without the
-  // three communications that finding them costs).
+  // pairs are coupled, nearly every atom is one of theirs, and the loops run over all atoms
+  // (without the three communications that finding them costs).
   void find_coupled_atoms(double *u)
   {
-    Exec::assign(coupled_atoms, static_cast<std::size_t>(nall), 0);
-    int *CA = Exec::data(coupled_atoms);
     const ImplicitPair *P = pairs;
     const int *A = Exec::data(active);
     Sums<1> coupled, all;
@@ -707,13 +747,14 @@ template <class Exec, class Comm> class ImplicitSolver {
     double counts[2] = {coupled.v[0], all.v[0]};
     comm.sum(counts, 2);
     uncoupled_sq = 0.0;
-    if (counts[0] > 0.5 * counts[1]) {
-      exec.for_each(
-          nall, SQUEEZE_LAMBDA(const int a) { CA[a] = a; });
+    all_atoms = counts[0] > 0.5 * counts[1];
+    if (all_atoms) {
       ncoupled_own = nlocal;
       ncoupled_all = nall;
       return;
     }
+    Exec::assign(coupled_atoms, static_cast<std::size_t>(nall), 0);
+    int *CA = Exec::data(coupled_atoms);
     Exec::assign(atom_coupled, static_cast<std::size_t>(nall), 0.0);
     double *Fl = Exec::data(atom_coupled);
     const int *F = Exec::data(first);
@@ -800,10 +841,9 @@ template <class Exec, class Comm> class ImplicitSolver {
           for (int c = 0; c < 3; c++) T[3 * t + c] = q.force * q.e[c];
         });
     // -sum of the pair forces on each atom (+e on i, -e on j)
-    const int *F = Exec::data(first), *I = Exec::data(incidence), *CA = Exec::data(coupled_atoms);
-    exec.for_each(
-        ncoupled_all, SQUEEZE_LAMBDA(const int h) {
-          const int a = CA[h];
+    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    atoms_for_each(
+        true, SQUEEZE_LAMBDA(const int a) {
           double sum[3] = {0.0, 0.0, 0.0};
           for (int x = F[a]; x < F[a + 1]; x++) {
             const double *fe = T + 3 * (I[x] >> 1);
@@ -817,21 +857,18 @@ template <class Exec, class Comm> class ImplicitSolver {
     comm.reverse(G, 3);
     const double *m = mdt, *X = Exec::data(gext);
     Sums<3> norms;    // |g|^2, |m u / dt|^2, |pair forces|^2
-    exec.sum(
-        ncoupled_own,
-        SQUEEZE_LAMBDA(const int h, Sums<3> &acc) {
-          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) {
-            if (m[k] == 0.0) {
-              G[k] = 0.0;
-              continue;
-            }
-            const double inertia = m[k] * u[k];
-            const double pair_forces = G[k] + X[k];
-            acc.v[1] += inertia * inertia;
-            acc.v[2] += pair_forces * pair_forces;
-            G[k] = pair_forces + inertia;
-            acc.v[0] += G[k] * G[k];
+    dofs_sum(
+        SQUEEZE_LAMBDA(const int k, Sums<3> &acc) {
+          if (m[k] == 0.0) {
+            G[k] = 0.0;
+            return;
           }
+          const double inertia = m[k] * u[k];
+          const double pair_forces = G[k] + X[k];
+          acc.v[1] += inertia * inertia;
+          acc.v[2] += pair_forces * pair_forces;
+          G[k] = pair_forces + inertia;
+          acc.v[0] += G[k] * G[k];
         },
         norms);
     comm.sum(norms.v, 3);
@@ -858,10 +895,9 @@ template <class Exec, class Comm> class ImplicitSolver {
           const double S = -e[3] * approach;    // slope * (w_i - w_j) . e
           for (int c = 0; c < 3; c++) T[3 * t + c] = S * e[c];
         });
-    const int *F = Exec::data(first), *I = Exec::data(incidence), *CA = Exec::data(coupled_atoms);
-    exec.for_each(
-        ncoupled_all, SQUEEZE_LAMBDA(const int h) {
-          const int a = CA[h];
+    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    atoms_for_each(
+        true, SQUEEZE_LAMBDA(const int a) {
           double sum[3] = {0.0, 0.0, 0.0};
           for (int x = F[a]; x < F[a + 1]; x++) {
             const double *se = T + 3 * (I[x] >> 1);
@@ -874,13 +910,10 @@ template <class Exec, class Comm> class ImplicitSolver {
         });
     comm.reverse(out, 3);
     Sums<1> dot;
-    exec.sum(
-        ncoupled_own,
-        SQUEEZE_LAMBDA(const int h, Sums<1> &acc) {
-          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) {
-            out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k];
-            acc.v[0] += w[k] * out[k];
-          }
+    dofs_sum(
+        SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
+          out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k];
+          acc.v[0] += w[k] * out[k];
         },
         dot);
     comm.sum(dot.v, 1);
@@ -893,10 +926,9 @@ template <class Exec, class Comm> class ImplicitSolver {
     Exec::assign(block, 6 * static_cast<std::size_t>(nall), 0.0);
     double *Bl = Exec::data(block);
     const double *H = Exec::data(hot);
-    const int *F = Exec::data(first), *I = Exec::data(incidence), *CA = Exec::data(coupled_atoms);
-    exec.for_each(
-        ncoupled_all, SQUEEZE_LAMBDA(const int h) {
-          const int a = CA[h];
+    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    atoms_for_each(
+        true, SQUEEZE_LAMBDA(const int a) {
           double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
           for (int x = F[a]; x < F[a + 1]; x++) {
             const double *e = H + 4 * (I[x] >> 1);
@@ -908,8 +940,8 @@ template <class Exec, class Comm> class ImplicitSolver {
         });
     comm.reverse(Bl, 6);
     const double *m = mdt;
-    exec.for_each(
-        ncoupled_own, SQUEEZE_LAMBDA(const int h) { invert_block(Bl + 6 * CA[h], m + 3 * CA[h]); });
+    atoms_for_each(
+        false, SQUEEZE_LAMBDA(const int i) { invert_block(Bl + 6 * i, m + 3 * i); });
   }
 
   // one atom's block B (xx yy zz xy xz yz) plus its masses w, replaced by its inverse
@@ -950,13 +982,10 @@ template <class Exec, class Comm> class ImplicitSolver {
                        const double *dx = nullptr, const double *din = nullptr)
   {
     const double *Bl = Exec::data(block), *m = mdt;
-    const int *CA = Exec::data(coupled_atoms);
     const bool step = x != nullptr;
     Sums<2> s;
-    exec.sum(
-        ncoupled_own,
-        SQUEEZE_LAMBDA(const int h, Sums<2> &acc) {
-          const int i = CA[h];
+    atoms_sum(
+        SQUEEZE_LAMBDA(const int i, Sums<2> &acc) {
           const double *B = Bl + 6 * i;
           double *a = in + 3 * i;
           if (step)
@@ -983,7 +1012,6 @@ template <class Exec, class Comm> class ImplicitSolver {
   int newton_direction(double eta, int max_cg)
   {
     const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
-    const int *CA = Exec::data(coupled_atoms);
     build_preconditioner();
     Exec::assign(r, n3, 0.0);
     Exec::assign(z, n3, 0.0);
@@ -993,18 +1021,12 @@ template <class Exec, class Comm> class ImplicitSolver {
     double *R = Exec::data(r), *Z = Exec::data(z), *D = Exec::data(d), *Q = Exec::data(q),
            *Pv = Exec::data(p);
     const double *G = Exec::data(g);
-    exec.for_each(
-        ncoupled_own, SQUEEZE_LAMBDA(const int h) {
-          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) R[k] = -G[k];
-        });
+    dofs_for_each(SQUEEZE_LAMBDA(const int k) { R[k] = -G[k]; });
     Sums<2> s = precondition(R, Z);
     double rz = s.v[0];
     const double r0 = std::sqrt(s.v[1]);
     if (r0 == 0.0) return 0;
-    exec.for_each(
-        ncoupled_own, SQUEEZE_LAMBDA(const int h) {
-          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) D[k] = Z[k];
-        });
+    dofs_for_each(SQUEEZE_LAMBDA(const int k) { D[k] = Z[k]; });
     int it = 0;
     while (it < max_cg) {
       ++it;
@@ -1016,10 +1038,7 @@ template <class Exec, class Comm> class ImplicitSolver {
       if (std::sqrt(s.v[1]) <= eta * r0) break;
       const double beta = s.v[0] / rz;
       rz = s.v[0];
-      exec.for_each(
-          ncoupled_own, SQUEEZE_LAMBDA(const int h) {
-            for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) D[k] = Z[k] + beta * D[k];
-          });
+      dofs_for_each(SQUEEZE_LAMBDA(const int k) { D[k] = Z[k] + beta * D[k]; });
     }
     return it;
   }
@@ -1049,16 +1068,12 @@ template <class Exec, class Comm> class ImplicitSolver {
           acc.v[1] += qq.weight * (F + guard_force(qq, V)) * dV;
         },
         sp);
-    const int *CA = Exec::data(coupled_atoms);
-    exec.sum(
-        ncoupled_own,
-        SQUEEZE_LAMBDA(const int h, Sums<2> &acc) {
-          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) {
-            if (m[k] == 0.0) continue;
-            const double uk = u[k] + alpha * w[k];
-            acc.v[0] += (0.5 * m[k] * uk + X[k]) * uk;    // with the explicit pairs' loads
-            acc.v[1] += (m[k] * uk + X[k]) * w[k];
-          }
+    dofs_sum(
+        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
+          if (m[k] == 0.0) return;
+          const double uk = u[k] + alpha * w[k];
+          acc.v[0] += (0.5 * m[k] * uk + X[k]) * uk;    // with the explicit pairs' loads
+          acc.v[1] += (m[k] * uk + X[k]) * w[k];
         },
         sd);
     double s[2] = {sp.v[0] + sd.v[0], sp.v[1] + sd.v[1]};
@@ -1078,14 +1093,8 @@ template <class Exec, class Comm> class ImplicitSolver {
   {
     // the slope at 0 is grad Phi . p (g is the gradient at u); Phi(u) only where Armijo needs it
     const double *G = Exec::data(g), *Pv = Exec::data(p);
-    const int *CA = Exec::data(coupled_atoms);
     Sums<1> s0;
-    exec.sum(
-        ncoupled_own,
-        SQUEEZE_LAMBDA(const int h, Sums<1> &acc) {
-          for (int k = 3 * CA[h]; k < 3 * CA[h] + 3; k++) acc.v[0] += G[k] * Pv[k];
-        },
-        s0);
+    dofs_sum(SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += G[k] * Pv[k]; }, s0);
     comm.sum(s0.v, 1);
     const double d0 = s0.v[0];
     if (!(d0 < 0.0)) return 0.0;
