@@ -26,6 +26,7 @@
 #include "update.h"
 #include "utils.h"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdlib>
@@ -375,35 +376,56 @@ void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
   comm_ptr = nullptr;
 }
 
+// The solve exchanges one array per CG iteration twice, most often 3 wide: that width unrolled,
+// and the contiguous sides as block copies.
 int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/,
                                            int * /*pbc*/)
 {
   const int w = comm_width;
-  for (int k = 0; k < n; k++)
-    for (int c = 0; c < w; c++) buf[w * k + c] = comm_ptr[w * list_[k] + c];
+  const double *const data = comm_ptr;
+  if (w == 3) {
+    for (int k = 0; k < n; k++) {
+      const double *const a = data + 3 * static_cast<bigint>(list_[k]);
+      buf[3 * k] = a[0];
+      buf[3 * k + 1] = a[1];
+      buf[3 * k + 2] = a[2];
+    }
+  } else {
+    for (int k = 0; k < n; k++)
+      for (int c = 0; c < w; c++) buf[w * k + c] = data[w * static_cast<bigint>(list_[k]) + c];
+  }
   return w * n;
 }
 
 void PairSqueezePowerlaw::unpack_forward_comm(int n, int first, double *buf)
 {
   const int w = comm_width;
-  for (int k = 0; k < n; k++)
-    for (int c = 0; c < w; c++) comm_ptr[w * (first + k) + c] = buf[w * k + c];
+  std::copy(buf, buf + w * n, comm_ptr + w * static_cast<bigint>(first));
 }
 
 int PairSqueezePowerlaw::pack_reverse_comm(int n, int first, double *buf)
 {
   const int w = comm_width;
-  for (int k = 0; k < n; k++)
-    for (int c = 0; c < w; c++) buf[w * k + c] = comm_ptr[w * (first + k) + c];
+  const double *const from = comm_ptr + w * static_cast<bigint>(first);
+  std::copy(from, from + w * n, buf);
   return w * n;
 }
 
 void PairSqueezePowerlaw::unpack_reverse_comm(int n, int *list_, double *buf)
 {
   const int w = comm_width;
-  for (int k = 0; k < n; k++)
-    for (int c = 0; c < w; c++) comm_ptr[w * list_[k] + c] += buf[w * k + c];
+  double *const data = comm_ptr;
+  if (w == 3) {
+    for (int k = 0; k < n; k++) {
+      double *const a = data + 3 * static_cast<bigint>(list_[k]);
+      a[0] += buf[3 * k];
+      a[1] += buf[3 * k + 1];
+      a[2] += buf[3 * k + 2];
+    }
+  } else {
+    for (int k = 0; k < n; k++)
+      for (int c = 0; c < w; c++) data[w * static_cast<bigint>(list_[k]) + c] += buf[w * k + c];
+  }
 }
 
 // Fixes that hold atoms in the solve (infinite mass): an atom outside every time-integration
