@@ -240,6 +240,11 @@ struct SerialExec {
   static int *data(IVec &v) { return v.data(); }
   static void assign(Vec &v, std::size_t n, double value) { v.assign(n, value); }
   static void assign(IVec &v, std::size_t n, int value) { v.assign(n, value); }
+  // at least n entries, their values left as they are (a pass writes every one of them)
+  static void fit(Vec &v, std::size_t n)
+  {
+    if (v.size() < n) v.resize(n);
+  }
   // The loop bodies are inlined (flatten), and a sum's accumulator is a local: left out of
   // line, every += of a sum is a store and a load through a reference, which the compiler
   // cannot keep in a register (it might alias the arrays the body writes), and costs a
@@ -400,12 +405,12 @@ template <class Exec, class Comm> class ImplicitSolver {
           A[k] = k;
         });
     nactive = npairs;
-    build_incidence();
+    build_incidence(!stiff_only);
     if (!stiff_only) return;
     // the pairs' rates, and the budget m / (2 dt) per atom (INFINITY: no degree of freedom free)
-    Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
+    Exec::fit(pair_value, static_cast<std::size_t>(npairs));    // every entry set below
     Exec::assign(share, static_cast<std::size_t>(nall), 0.0);
-    Exec::assign(levels, SPLIT_LEVELS * static_cast<std::size_t>(nall), 0.0);
+    Exec::fit(levels, SPLIT_LEVELS * static_cast<std::size_t>(nall));    // every entry set below
     double *Rt = Exec::data(pair_value), *Bu = Exec::data(share), *Lv = Exec::data(levels);
     const double *m = mdt;
     exec.for_each(
@@ -478,7 +483,11 @@ template <class Exec, class Comm> class ImplicitSolver {
           if (final) A[partial] = k;
           partial += 1;
         });
-    if (nactive < npairs) build_incidence();    // (all coupled: the lists are those built above)
+    // all coupled: the lists are those built above, without CG's pair data yet
+    if (nactive < npairs)
+      build_incidence(true);
+    else
+      pack_pair_data();
   }
 
   // a damper's rate for the explicit step at speed V: the larger of the secant F / V and the
@@ -628,7 +637,8 @@ template <class Exec, class Comm> class ImplicitSolver {
   int nactive = 0;
   int passes = 0;
 
-  void build_incidence()
+  // the incidence lists of the active pairs, and (with_pair_data) CG's packed pair data
+  void build_incidence(bool with_pair_data)
   {
     Exec::assign(first, static_cast<std::size_t>(nall) + 1, 0);
     Exec::assign(incidence, 2 * static_cast<std::size_t>(nactive), 0);
@@ -674,6 +684,12 @@ template <class Exec, class Comm> class ImplicitSolver {
             I[y + 1] = e;
           }
         });
+    if (with_pair_data) pack_pair_data();
+  }
+  void pack_pair_data()
+  {
+    const int *A = Exec::data(active);
+    const ImplicitPair *P = pairs;
     Exec::assign(hot, 4 * static_cast<std::size_t>(nactive), 0.0);
     Exec::assign(hot_atoms, 2 * static_cast<std::size_t>(nactive), 0);
     Exec::assign(pair_vec, 3 * static_cast<std::size_t>(nactive), 0.0);

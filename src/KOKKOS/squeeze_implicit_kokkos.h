@@ -41,6 +41,14 @@ template <class DeviceType> struct KokkosExec {
           n + n / 4 + 16);
     Kokkos::deep_copy(Kokkos::subview(v.view, std::make_pair(std::size_t(0), n)), value);
   }
+  // at least n entries, their values left as they are (a pass writes every one of them)
+  template <class T> static void fit(Vector<T> &v, std::size_t n)
+  {
+    if (v.view.extent(0) < n)
+      v.view = Kokkos::View<T *, DeviceType>(
+          Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("squeeze:solver")),
+          n + n / 4 + 16);
+  }
   template <class F> void for_each(int n, const F &f) const
   {
     Kokkos::parallel_for(Kokkos::RangePolicy<Space>(0, n), f);
