@@ -632,7 +632,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   Vec &atom_coupled;
   IVec &coupled_atoms;
   int ncoupled_own = 0, ncoupled_all = 0;
-  bool all_atoms = true;    // the list is every atom: the loops run over index ranges
+  bool all_atoms = true;    // every atom takes part: the loops run over index ranges, not the list
   double uncoupled_sq = 0.0;    // sum of X^2 over the other atoms' free degrees of freedom
   int nactive = 0;
   int passes = 0;
