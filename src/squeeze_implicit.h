@@ -311,8 +311,8 @@ template <class Exec, class Comm> class ImplicitSolver {
       p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), block(work.block),
       pair_value(work.pair_value), share(work.share), gext(work.gext), levels(work.levels),
       hot(work.hot), pair_vec(work.pair_vec), first(work.first), incidence(work.incidence),
-      cursor(work.cursor), active(work.active), hot_atoms(work.hot_atoms), atom_coupled(work.atom_coupled),
-      coupled_atoms(work.coupled_atoms)
+      cursor(work.cursor), active(work.active), hot_atoms(work.hot_atoms),
+      atom_coupled(work.atom_coupled), coupled_atoms(work.coupled_atoms)
   {
   }
 
