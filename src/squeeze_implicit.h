@@ -787,13 +787,13 @@ template <class Exec, class Comm> class ImplicitSolver {
           partial += 1;
         });
     const int own = ncoupled_own, nl = nlocal;
-    ncoupled_all = own + exec.scan(
-                             nall - nlocal,
-                             SQUEEZE_LAMBDA(const int h, int &partial, const bool final) {
-                               if (!(Fl[nl + h] > 0.0)) return;
-                               if (final) CA[own + partial] = nl + h;
-                               partial += 1;
-                             });
+    const int ghosts = exec.scan(
+        nall - nlocal, SQUEEZE_LAMBDA(const int h, int &partial, const bool final) {
+          if (!(Fl[nl + h] > 0.0)) return;
+          if (final) CA[own + partial] = nl + h;
+          partial += 1;
+        });
+    ncoupled_all = own + ghosts;
     const double *m = mdt, *X = Exec::data(gext);
     Sums<1> sq;
     exec.sum(
@@ -1110,7 +1110,8 @@ template <class Exec, class Comm> class ImplicitSolver {
     // the slope at 0 is grad Phi . p (g is the gradient at u); Phi(u) only where Armijo needs it
     const double *G = Exec::data(g), *Pv = Exec::data(p);
     Sums<1> s0;
-    dofs_sum(SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += G[k] * Pv[k]; }, s0);
+    dofs_sum(
+        SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += G[k] * Pv[k]; }, s0);
     comm.sum(s0.v, 1);
     const double d0 = s0.v[0];
     if (!(d0 < 0.0)) return 0.0;
