@@ -356,17 +356,8 @@ template <class Exec, class Comm> class ImplicitSolver {
         break;
       }
     }
-    Sums<2> counts;
-    exec.sum(
-        npairs,
-        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
-          acc.v[0] += P[k].weight;
-          acc.v[1] += P[k].coupled ? P[k].weight : 0.0;
-        },
-        counts);
-    comm.sum(counts.v, 2);
-    st.pairs = counts.v[0];
-    st.coupled_pairs = counts.v[1];
+    st.pairs = pair_counts[0];    // of the last partition (find_coupled_atoms)
+    st.coupled_pairs = pair_counts[1];
     st.passes = passes;
     return st;
   }
@@ -633,7 +624,8 @@ template <class Exec, class Comm> class ImplicitSolver {
   IVec &coupled_atoms;
   int ncoupled_own = 0, ncoupled_all = 0;
   bool all_atoms = true;    // every atom takes part: the loops run over index ranges, not the list
-  double uncoupled_sq = 0.0;    // sum of X^2 over the other atoms' free degrees of freedom
+  double uncoupled_sq = 0.0;             // sum of X^2 over the other atoms' free degrees of freedom
+  double pair_counts[2] = {0.0, 0.0};    // pairs and coupled pairs, global (weighted)
   int nactive = 0;
   int passes = 0;
 
@@ -753,17 +745,19 @@ template <class Exec, class Comm> class ImplicitSolver {
   void find_coupled_atoms(double *u)
   {
     const ImplicitPair *P = pairs;
-    const int *A = Exec::data(active);
-    Sums<1> coupled, all;
+    Sums<2> counts;
     exec.sum(
-        nactive, SQUEEZE_LAMBDA(const int t, Sums<1> &acc) { acc.v[0] += P[A[t]].weight; },
-        coupled);
-    exec.sum(
-        npairs, SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += P[k].weight; }, all);
-    double counts[2] = {coupled.v[0], all.v[0]};
-    comm.sum(counts, 2);
+        npairs,
+        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
+          acc.v[0] += P[k].weight;
+          acc.v[1] += P[k].coupled ? P[k].weight : 0.0;
+        },
+        counts);
+    comm.sum(counts.v, 2);
+    pair_counts[0] = counts.v[0];
+    pair_counts[1] = counts.v[1];
     uncoupled_sq = 0.0;
-    all_atoms = counts[0] > 0.5 * counts[1];
+    all_atoms = counts.v[1] > 0.5 * counts.v[0];
     if (all_atoms) {
       ncoupled_own = nlocal;
       ncoupled_all = nall;
