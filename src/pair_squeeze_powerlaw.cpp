@@ -487,13 +487,13 @@ template <FormKind KIND, squeeze::PowKind P> void PairSqueezePowerlaw::build_imp
       // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
       const double mu = squeeze::implicit_reduced_mass(
           mass_of(i), mass_of(j), accel[4 * i + 3] != 0.0, accel[4 * j + 3] != 0.0);
-      squeeze::ImplicitPair q = squeeze::implicit_pair<KIND, P>(
-          p, del, std::sqrt(rsq), radius[i], radius[j], &vstar[3 * i], &vstar[3 * j], mu, dt);
+      ipairs.emplace_back();
+      squeeze::ImplicitPair &q = ipairs.back();
+      squeeze::implicit_pair<KIND, P>(q, p, del, std::sqrt(rsq), radius[i], radius[j],
+                                      &vstar[3 * i], &vstar[3 * j], mu, dt);
       q.i = i;
       q.j = j;
       q.to_j = (newton || j < nlocal) ? 1 : 0;
-      q.weight = q.to_j ? 1.0 : 0.5;
-      ipairs.push_back(q);
     }
   }
 }
@@ -597,7 +597,7 @@ void PairSqueezePowerlaw::stable_step(int vflag)
       for (int d = 0; d < 3; d++) del[d] = atom->x[q.i][d] - atom->x[q.j][d];
       squeeze::implicit_pair_virial(q, del, w6);
       if (vglobal)
-        for (int c = 0; c < 6; c++) top->virial[c] += q.weight * w6[c];
+        for (int c = 0; c < 6; c++) top->virial[c] += q.weight() * w6[c];
       if (vatom)
         for (int c = 0; c < 6; c++) {
           top->vatom[q.i][c] += 0.5 * w6[c];

@@ -57,11 +57,10 @@ namespace squeeze {
 ------------------------------------------------------------------------- */
 
 struct DamperLaw {
-  double A = 0.0;        // force per unit speed^n (prefactor f(n, c) B^(n+3) / s0^(2n+1))
-  double n = 1.0;        // flow index
-  double vreg = 0.0;     // linear law below this speed
-  double lin = 0.0;      // A vreg^(n-1): slope of the linear law
-  double d_off = 0.0;    // A vreg^(n+1) (1/2 - 1/(n+1)): makes D continuous at vreg
+  double A = 0.0;       // force per unit speed^n (prefactor f(n, c) B^(n+3) / s0^(2n+1))
+  double n = 1.0;       // flow index
+  double vreg = 0.0;    // linear law below this speed
+  double lin = 0.0;     // A vreg^(n-1): slope of the linear law
 };
 
 SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg)
@@ -70,10 +69,7 @@ SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg)
   L.A = A;
   L.n = n;
   L.vreg = vreg;
-  if (vreg > 0.0) {
-    L.lin = A * std::pow(vreg, n - 1.0);
-    L.d_off = L.lin * vreg * vreg * (0.5 - 1.0 / (n + 1.0));
-  }
+  if (vreg > 0.0) L.lin = A * std::pow(vreg, n - 1.0);
   return L;
 }
 
@@ -103,47 +99,59 @@ SQUEEZE_FUNCTION double damper_slope(const DamperLaw &L, double V)
   return L.n < 1.0 ? INFINITY : (L.n == 1.0 ? L.A : 0.0);
 }
 
+// A vreg^(n+1) (1/2 - 1/(n+1)), which makes D continuous at vreg (computed where needed: the
+// pair records that the solver streams stay small)
+SQUEEZE_FUNCTION double damper_offset(const DamperLaw &L)
+{
+  return L.vreg > 0.0 ? L.lin * L.vreg * L.vreg * (0.5 - 1.0 / (L.n + 1.0)) : 0.0;
+}
+
 // D(V) = integral_0^|V| F, convex and even
 SQUEEZE_FUNCTION double damper_potential(const DamperLaw &L, double V)
 {
   const double s = std::fabs(V);
   if (s < L.vreg) return 0.5 * L.lin * s * s;
-  return L.A * damper_pow(s, L.n) * s / (L.n + 1.0) + L.d_off;
+  return L.A * damper_pow(s, L.n) * s / (L.n + 1.0) + damper_offset(L);
 }
 
-// D(V) from F = damper_force(L, V), without a second power: |F| |V| / (n+1) + d_off above vreg
+// D(V) from F = damper_force(L, V), without a second power: |F| |V| / (n+1) + offset above vreg
 SQUEEZE_FUNCTION double damper_potential_from_force(const DamperLaw &L, double V, double F)
 {
   const double s = std::fabs(V);
   if (s < L.vreg) return 0.5 * L.lin * s * s;
-  return std::fabs(F) * s / (L.n + 1.0) + L.d_off;
+  return std::fabs(F) * s / (L.n + 1.0) + damper_offset(L);
 }
 
 /* ----------------------------------------------------------------------
    The coupled solve
 ------------------------------------------------------------------------- */
 
+// One pair of the coupled step: 136 bytes, which every pass over the pairs streams (near
+// tau_min the split's passes over all pairs are most of a step's cost); what follows from other
+// members (the pair's weight, the guard's penalty, the Newton cap) is not stored.
 struct ImplicitPair {
-  int i = 0, j = 0;           // local atom indices; j may be a ghost
-  int to_j = 1;               // 1: this rank adds the pair's terms to j (j owned, or newton on)
-  double weight = 1.0;        // the pair's share in global sums: 1/2 where two ranks hold it
-  double e[3] = {0, 0, 0};    // unit normal (x_i - x_j) / r
+  int i = 0, j = 0;          // local atom indices; j may be a ghost
+  signed char to_j = 1;      // 1: this rank adds the pair's terms to j (j owned, or newton on)
+  signed char coupled = 1;   // 1: an unknown of the coupled solve; 0: stepped explicitly
+  signed char pinned = 0;    // 1: kept in the coupled solve (its explicit step broke the guard)
+  double e[3] = {0, 0, 0};   // unit normal (x_i - x_j) / r
   DamperLaw law;
-  double vstar = 0.0;            // approach speed that the other forces alone give
-  double v_max = INFINITY;       // gap guard: target bound on V (INFINITY: no guard)
-  double v_accept = INFINITY;    // gap guard: accepted bound on V
-  double rho = 0.0;              // gap guard: penalty
-  double lambda = 0.0;           // gap guard: multiplier
-  double k_cap = INFINITY;       // largest slope used in the Newton matrix
-  // per iterate
+  double vstar = 0.0;           // approach speed that the other forces alone give
+  double v_max = INFINITY;      // gap guard: target bound on V (INFINITY: no guard)
+  double v_accept = INFINITY;   // gap guard: accepted bound on V
+  double lambda = 0.0;          // gap guard: multiplier
+  double mu_dt = INFINITY;      // reduced mass / dt: scales the guard's penalty and the cap
+  // per iterate; an explicit pair's speed is that of the last drift, and its force F there
   double speed = 0.0;         // V at the current iterate
   double last_speed = 0.0;    // V at the iterate before (n < 1: sign changes)
-  double slope = 0.0;         // Newton matrix entry of the pair: capped dF/dV + guard
   double force = 0.0;         // F(V) + guard force: > 0 repulsive; the result
-  // the split (ImplicitSettings::stiff_only)
-  int coupled = 1;    // 1: an unknown of the coupled solve; 0: stepped explicitly, force F(vlast)
-  double vlast = 0.0;    // approach speed of the last drift (u on entry to solve())
-  int pinned = 0;        // 1: kept in the coupled solve (its explicit step broke the gap guard)
+
+  // the pair's share in global sums: 1/2 where two ranks hold it (newton off, j a ghost)
+  SQUEEZE_FUNCTION double weight() const { return to_j ? 1.0 : 0.5; }
+  // the guard's penalty, 100 mu / dt: stiff against the pair's inertia, mild for CG
+  SQUEEZE_FUNCTION double rho() const { return 100.0 * mu_dt; }
+  // the largest slope the Newton matrix takes, 1e12 mu / dt: far above any that changes the step
+  SQUEEZE_FUNCTION double k_cap() const { return 1e12 * mu_dt; }
 };
 
 struct ImplicitSettings {
@@ -167,7 +175,7 @@ struct ImplicitStats {
 SQUEEZE_FUNCTION double guard_force(const ImplicitPair &p, double V)
 {
   if (!(p.v_max < INFINITY)) return 0.0;
-  const double t = p.lambda + p.rho * (V - p.v_max);
+  const double t = p.lambda + p.rho() * (V - p.v_max);
   return t > 0.0 ? t : 0.0;
 }
 
@@ -175,23 +183,21 @@ SQUEEZE_FUNCTION double guard_potential(const ImplicitPair &p, double V)
 {
   if (!(p.v_max < INFINITY)) return 0.0;
   const double t = guard_force(p, V);
-  return (t * t - p.lambda * p.lambda) / (2.0 * p.rho);
+  return (t * t - p.lambda * p.lambda) / (2.0 * p.rho());
 }
 
 // The solve's settings of a pair with surface gap `gap`, gap floor `floor` and reduced mass mu
 // (the free atom's mass where the other is held): the gap guard while the gap is above the floor
-// (penalty rho = 100 mu / dt: stiff against the pair's inertia, mild for CG), and the cap of the
-// Newton matrix, 1e12 mu / dt, far above any slope that changes the step.
+// (penalty ImplicitPair::rho()), and the scale of the Newton matrix's cap (k_cap()).
 SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, double mu,
                                      double dt)
 {
-  // one division (hoisted out of a loop over pairs with the same dt), not four per pair
+  // one division (hoisted out of a loop over pairs with the same dt), not three per pair
   const double per_dt = 1.0 / dt;
-  p.k_cap = 1e12 * mu * per_dt;
+  p.mu_dt = mu * per_dt;
   if (gap > floor) {
     p.v_max = (gap - 0.75 * floor) * per_dt;
     p.v_accept = (gap - 0.5 * floor) * per_dt;
-    p.rho = 100.0 * mu * per_dt;
   }
 }
 
@@ -241,7 +247,7 @@ struct SerialExec {
   static void assign(Vec &v, std::size_t n, double value) { v.assign(n, value); }
   static void assign(IVec &v, std::size_t n, int value) { v.assign(n, value); }
   // at least n entries, their values left as they are (a pass writes every one of them)
-  static void fit(Vec &v, std::size_t n)
+  template <class T> static void fit(std::vector<T> &v, std::size_t n)
   {
     if (v.size() < n) v.resize(n);
   }
@@ -325,16 +331,11 @@ template <class Exec, class Comm> class ImplicitSolver {
           if (m[k] == 0.0) u[k] = 0.0;
         });
     comm.forward(u, 3);
-    ImplicitPair *P = pairs;
-    exec.for_each(
-        npairs, SQUEEZE_LAMBDA(const int k) {
-          P[k].pinned = 0;
-          P[k].vlast = P[k].vstar + pair_approach(P[k], u);
-        });
+    partition(u, set.stiff_only);
     // a pair whose explicit step would close its gap too far joins the coupled solve, which is
     // then solved again (from its last solution); a few rounds at most, in practice one
+    ImplicitPair *P = pairs;
     for (int attempt = 0;; ++attempt) {
-      partition(set.stiff_only);
       solve_coupled(u, set, st);
       if (!set.stiff_only) break;
       Sums<1> bad;
@@ -345,7 +346,7 @@ template <class Exec, class Comm> class ImplicitSolver {
             if (q.coupled || !(q.v_accept < INFINITY)) return;
             if (q.vstar + pair_approach(q, u) > q.v_accept) {
               q.pinned = 1;
-              acc.v[0] += q.weight;
+              acc.v[0] += q.weight();
             }
           },
           bad);
@@ -355,8 +356,20 @@ template <class Exec, class Comm> class ImplicitSolver {
         st.guard_violations += static_cast<int>(bad.v[0] + 0.5);
         break;
       }
+      // the split of every other pair stays (pinning changes no rate and no budget); the loads
+      // are gathered again over every pair's incidence lists
+      int *A = Exec::data(active);
+      exec.for_each(
+          npairs, SQUEEZE_LAMBDA(const int k) {
+            if (P[k].pinned) P[k].coupled = 1;
+            A[k] = k;
+          });
+      nactive = npairs;
+      build_incidence(false);
+      pair_counts[1] += bad.v[0];
+      collect_coupled();
     }
-    st.pairs = pair_counts[0];    // of the last partition (find_coupled_atoms)
+    st.pairs = pair_counts[0];    // of the last partition
     st.coupled_pairs = pair_counts[1];
     st.passes = passes;
     return st;
@@ -383,22 +396,32 @@ template <class Exec, class Comm> class ImplicitSolver {
   // shrink.
   static constexpr int SPLIT_LEVELS = 8;
 
-  void partition(bool stiff_only)
+  // the split, at u on entry (the last drift's speeds), with the pairs' counts
+  void partition(const double *u, bool stiff_only)
   {
     ImplicitPair *P = pairs;
-    const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
-    Exec::assign(gext, n3, 0.0);
-    Exec::assign(active, static_cast<std::size_t>(npairs), 0);
+    Exec::fit(active, static_cast<std::size_t>(npairs));    // every entry set below
     int *A = Exec::data(active);
-    exec.for_each(
-        npairs, SQUEEZE_LAMBDA(const int k) {
-          P[k].coupled = 1;
-          A[k] = k;
-        });
-    nactive = npairs;
-    build_incidence(!stiff_only);
-    if (!stiff_only) return;
-    // the pairs' rates, and the budget m / (2 dt) per atom (INFINITY: no degree of freedom free)
+    Sums<2> counts;    // pairs and coupled pairs (weighted)
+    if (!stiff_only) {
+      exec.sum(
+          npairs,
+          SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
+            P[k].coupled = 1;
+            P[k].pinned = 0;
+            A[k] = k;
+            acc.v[0] += P[k].weight();
+          },
+          counts);
+      comm.sum(counts.v, 1);
+      pair_counts[0] = pair_counts[1] = counts.v[0];
+      Exec::assign(gext, 3 * static_cast<std::size_t>(nall), 0.0);
+      nactive = npairs;
+      build_incidence(true);
+      return;
+    }
+    // the pairs' speeds of the last drift and their rates, and the budget m / (2 dt) per atom
+    // (INFINITY: no degree of freedom free)
     Exec::fit(pair_value, static_cast<std::size_t>(npairs));    // every entry set below
     Exec::assign(share, static_cast<std::size_t>(nall), 0.0);
     Exec::fit(levels, SPLIT_LEVELS * static_cast<std::size_t>(nall));    // every entry set below
@@ -406,9 +429,16 @@ template <class Exec, class Comm> class ImplicitSolver {
     const double *m = mdt;
     exec.for_each(
         npairs, SQUEEZE_LAMBDA(const int k) {
-          const ImplicitPair &q = P[k];
-          Rt[k] = fmax_(explicit_rate(q.law, q.vlast), explicit_rate(q.law, q.vstar));
+          ImplicitPair &q = P[k];
+          q.coupled = 1;
+          q.pinned = 0;
+          A[k] = k;
+          const double V = q.vstar + pair_approach(q, u);
+          q.speed = V;
+          Rt[k] = fmax_(explicit_rate(q.law, V), explicit_rate(q.law, q.vstar));
         });
+    nactive = npairs;
+    build_incidence(false);
     exec.for_each(
         nlocal, SQUEEZE_LAMBDA(const int i) {
           const double mi = fmax_(fmax_(m[3 * i], m[3 * i + 1]), m[3 * i + 2]);
@@ -441,20 +471,39 @@ template <class Exec, class Comm> class ImplicitSolver {
           Bu[i] = threshold;
         });
     comm.forward(Bu, 1);
-    exec.for_each(
-        npairs, SQUEEZE_LAMBDA(const int k) {
+    exec.sum(
+        npairs,
+        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
           ImplicitPair &q = P[k];
-          const double V = q.vlast;
-          const bool explicit_ok = !q.pinned && Rt[k] <= Bu[q.i] && Rt[k] <= Bu[q.j] &&
-              !(V > q.v_max) && !(q.vstar > q.v_max);
-          q.coupled = explicit_ok ? 0 : 1;
+          const double V = q.speed;
+          const bool explicit_ok = Rt[k] <= Bu[q.i] && Rt[k] <= Bu[q.j] && !(V > q.v_max) &&
+              !(q.vstar > q.v_max);
+          const double w = q.weight();
+          acc.v[0] += w;
           if (explicit_ok) {
-            q.speed = V;
+            q.coupled = 0;
             q.force = damper_force(q.law, V);
-            q.slope = 0.0;
+          } else {
+            acc.v[1] += w;
           }
-        });
-    // their loads, -sum of their forces on each atom (+e on i, -e on j), as the gradient adds
+        },
+        counts);
+    comm.sum(counts.v, 2);
+    pair_counts[0] = counts.v[0];
+    pair_counts[1] = counts.v[1];
+    collect_coupled();
+  }
+
+  // the explicit pairs' loads and the list of the coupled pairs, with their incidence lists and
+  // CG's pair data
+  void collect_coupled()
+  {
+    ImplicitPair *P = pairs;
+    int *A = Exec::data(active);
+    // their loads, -sum of their forces on each atom (+e on i, -e on j), as the gradient adds;
+    // the incidence lists are every pair's here (t = k)
+    const int *F = Exec::data(first), *I = Exec::data(incidence);
+    Exec::fit(gext, 3 * static_cast<std::size_t>(nall));    // every entry set below
     double *X = Exec::data(gext);
     exec.for_each(
         nall, SQUEEZE_LAMBDA(const int a) {
@@ -504,6 +553,13 @@ template <class Exec, class Comm> class ImplicitSolver {
     Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
     const int *A = Exec::data(active);
     find_coupled_atoms(u);
+    // no pair coupled on any rank: every atom's u is -X dt / m, which solves Phi exactly
+    if (pair_counts[1] == 0.0) {
+      st.residual = 0.0;
+      st.converged = true;
+      st.guard_violations = 0;
+      return;
+    }
     // One pass for three things. The guess or zero (v = v*) for the coupled atoms, whichever has
     // the lower Phi. The speed scale of the scene: RMS over the pairs of the approach speeds that
     // v* and u give. Whether Phi is quadratic (every coupled damper linear, n = 1; the guard is
@@ -525,12 +581,12 @@ template <class Exec, class Comm> class ImplicitSolver {
             const double V = qq.vstar + pair_approach(qq, u), V0 = qq.vstar;
             const double F = damper_force(qq.law, V), F0 = damper_force(qq.law, V0);
             acc.v[0] +=
-                qq.weight * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
+                qq.weight() * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
             acc.v[1] +=
-                qq.weight * (damper_potential_from_force(qq.law, V0, F0) + guard_potential(qq, V0));
-            acc.v[2] += qq.weight * (qq.vstar * qq.vstar + V * V);
-            acc.v[3] += qq.weight * (qq.vstar * qq.vstar + V0 * V0);
-            acc.v[4] += 2.0 * qq.weight;
+                qq.weight() * (damper_potential_from_force(qq.law, V0, F0) + guard_potential(qq, V0));
+            acc.v[2] += qq.weight() * (qq.vstar * qq.vstar + V * V);
+            acc.v[3] += qq.weight() * (qq.vstar * qq.vstar + V0 * V0);
+            acc.v[4] += 2.0 * qq.weight();
             if (qq.law.n != 1.0) acc.v[5] += 1.0;
           },
           sp);
@@ -744,20 +800,8 @@ template <class Exec, class Comm> class ImplicitSolver {
   // (without the three communications that finding them costs).
   void find_coupled_atoms(double *u)
   {
-    const ImplicitPair *P = pairs;
-    Sums<2> counts;
-    exec.sum(
-        npairs,
-        SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
-          acc.v[0] += P[k].weight;
-          acc.v[1] += P[k].coupled ? P[k].weight : 0.0;
-        },
-        counts);
-    comm.sum(counts.v, 2);
-    pair_counts[0] = counts.v[0];
-    pair_counts[1] = counts.v[1];
     uncoupled_sq = 0.0;
-    all_atoms = counts.v[1] > 0.5 * counts.v[0];
+    all_atoms = pair_counts[1] > 0.5 * pair_counts[0];
     if (all_atoms) {
       ncoupled_own = nlocal;
       ncoupled_all = nall;
@@ -772,8 +816,10 @@ template <class Exec, class Comm> class ImplicitSolver {
     // its pairs, also those with a ghost)
     exec.for_each(
         nall, SQUEEZE_LAMBDA(const int a) { Fl[a] = F[a + 1] > F[a] ? 1.0 : 0.0; });
-    comm.reverse(Fl, 1);
-    comm.forward(Fl, 1);
+    if (pair_counts[1] > 0.0) {    // (none coupled on any rank: every flag is 0 already)
+      comm.reverse(Fl, 1);
+      comm.forward(Fl, 1);
+    }
     ncoupled_own = exec.scan(
         nlocal, SQUEEZE_LAMBDA(const int i, int &partial, const bool final) {
           if (!(Fl[i] > 0.0)) return;
@@ -844,9 +890,8 @@ template <class Exec, class Comm> class ImplicitSolver {
             slope = damper_slope(q.law, V);
           }
           q.last_speed = V;
-          if (!(slope <= q.k_cap)) slope = q.k_cap;
-          if (q.v_max < INFINITY && q.lambda + q.rho * (V - q.v_max) > 0.0) slope += q.rho;
-          q.slope = slope;
+          if (!(slope <= q.k_cap())) slope = q.k_cap();
+          if (q.v_max < INFINITY && q.lambda + q.rho() * (V - q.v_max) > 0.0) slope += q.rho();
           H[4 * t + 3] = slope;
           for (int c = 0; c < 3; c++) T[3 * t + c] = q.force * q.e[c];
         });
@@ -1074,8 +1119,8 @@ template <class Exec, class Comm> class ImplicitSolver {
           const double V = qq.speed + alpha * dV;
           const double F = damper_force(qq.law, V);
           acc.v[0] +=
-              qq.weight * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
-          acc.v[1] += qq.weight * (F + guard_force(qq, V)) * dV;
+              qq.weight() * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
+          acc.v[1] += qq.weight() * (F + guard_force(qq, V)) * dV;
         },
         sp);
     dofs_sum(

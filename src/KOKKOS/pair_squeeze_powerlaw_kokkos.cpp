@@ -770,13 +770,13 @@ void PairSqueezePowerlawKokkos<DeviceType>::build_implicit_pairs_kk()
           // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
           const double mu = squeeze::implicit_reduced_mass(m_(i), m_(j), accel_(4 * i + 3) != 0.0,
                                                            accel_(4 * j + 3) != 0.0);
-          squeeze::ImplicitPair q = squeeze::implicit_pair<KIND, P>(
-              p, del, sqrt(rsq), radius_(i), radius_(j), &vstar_(3 * i), &vstar_(3 * j), mu, dt);
+          squeeze::ImplicitPair &q = pairs(k++);
+          q = squeeze::ImplicitPair();
+          squeeze::implicit_pair<KIND, P>(q, p, del, sqrt(rsq), radius_(i), radius_(j),
+                                          &vstar_(3 * i), &vstar_(3 * j), mu, dt);
           q.i = i;
           q.j = j;
           q.to_j = (newton || j < nlocal_) ? 1 : 0;
-          q.weight = q.to_j ? 1.0 : 0.5;
-          pairs(k++) = q;
         }
       });
 }
@@ -814,7 +814,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::implicit_forces_kk(int vflag)
         double del[3], w6[6];
         for (int d = 0; d < 3; d++) del[d] = x_(q.i, d) - x_(q.j, d);
         squeeze::implicit_pair_virial(q, del, w6);
-        for (int c = 0; c < 6; c++) acc.v[c] += q.weight * w6[c];
+        for (int c = 0; c < 6; c++) acc.v[c] += q.weight() * w6[c];
         if (per_atom)
           for (int c = 0; c < 6; c++) {
             Kokkos::atomic_add(&vimpl(6 * q.i + c), 0.5 * w6[c]);
