@@ -460,42 +460,64 @@ void PairSqueezePowerlaw::find_held_atoms()
 }
 
 // The solver's pairs from the neighbour list (squeeze::implicit_pair: frozen geometry, damper
-// law, v* approach speed, gap guard)
+// law, v* approach speed, gap guard), written into an array that only grows (its length is the
+// list's, an upper bound), through local pointers: a store into a std::vector member would make
+// the compiler reload every member array of the loop after it.
 template <FormKind KIND, squeeze::PowKind P> void PairSqueezePowerlaw::build_implicit_pairs()
 {
   const double *const *const x = atom->x;
   const double *const radius = atom->radius;
   const int *const type = atom->type;
+  const double *const rmass = atom->rmass_flag ? atom->rmass : nullptr;
+  const double *const mass = atom->mass;
   const int nlocal = atom->nlocal;
   const int stride = atom_ntypes + 1;
   const bool newton = force->newton_pair != 0;
   const double dt = update->dt;
-  ipairs.clear();
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *const jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+  const int inum = list->inum;
+  const int *const ilist = list->ilist;
+  const int *const numneigh = list->numneigh;
+  int *const *const firstneigh = list->firstneigh;
+  std::size_t bound = 0;
+  for (int ii = 0; ii < inum; ii++) bound += numneigh[ilist[ii]];
+  if (ipairs.size() < bound) ipairs.resize(bound + bound / 8);
+  squeeze::ImplicitPair *const pairs = ipairs.data();
+  const squeeze::PairParams *const par = params.data();
+  const double *const acc = accel.data();
+  const double *const vs = vstar.data();
+  int k = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int *const jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    const double xi[3] = {x[i][0], x[i][1], x[i][2]};
+    const double radi = radius[i];
+    const double mi = rmass ? rmass[i] : mass[type[i]];
+    const bool held_i = acc[4 * i + 3] != 0.0;
+    const squeeze::PairParams *const row = par + type[i] * stride;
+    for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
       double del[3], rsq = 0.0;
       for (int d = 0; d < 3; d++) {
-        del[d] = x[i][d] - x[j][d];
+        del[d] = xi[d] - x[j][d];
         rsq += del[d] * del[d];
       }
-      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
-      const double reach = radius[i] + radius[j] + p.gapcut;
+      const squeeze::PairParams &p = row[type[j]];
+      const double reach = radi + radius[j] + p.gapcut;
       if (rsq > reach * reach) continue;
       // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
-      const double mu = squeeze::implicit_reduced_mass(
-          mass_of(i), mass_of(j), accel[4 * i + 3] != 0.0, accel[4 * j + 3] != 0.0);
-      ipairs.emplace_back();
-      squeeze::ImplicitPair &q = ipairs.back();
-      squeeze::implicit_pair<KIND, P>(q, p, del, std::sqrt(rsq), radius[i], radius[j],
-                                      &vstar[3 * i], &vstar[3 * j], mu, dt);
+      const double mj = rmass ? rmass[j] : mass[type[j]];
+      const double mu = squeeze::implicit_reduced_mass(mi, mj, held_i, acc[4 * j + 3] != 0.0);
+      squeeze::ImplicitPair &q = pairs[k++];
+      q = squeeze::ImplicitPair();
+      squeeze::implicit_pair<KIND, P>(q, p, del, std::sqrt(rsq), radi, radius[j], vs + 3 * i,
+                                      vs + 3 * j, mu, dt);
       q.i = i;
       q.j = j;
       q.to_j = (newton || j < nlocal) ? 1 : 0;
     }
   }
+  n_ipairs = k;
 }
 
 // Called by fix SQUEEZE_STABLE after every other force (and at set-up): the new velocities of
@@ -568,7 +590,7 @@ void PairSqueezePowerlaw::stable_step(int vflag)
 
   PairComm pc{this, world, force->newton_pair != 0};
   squeeze::ImplicitSolver<squeeze::SerialExec, PairComm> solver(
-      ipairs.data(), static_cast<int>(ipairs.size()), nlocal, nall, mdt.data(), pc, iwork);
+      ipairs.data(), n_ipairs, nlocal, nall, mdt.data(), pc, iwork);
   squeeze::ImplicitSettings set;
   set.tol = stable_tol;
   set.max_newton = stable_iter;
@@ -585,7 +607,8 @@ void PairSqueezePowerlaw::stable_step(int vflag)
   const bool vglobal = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
   const bool vatom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
   const bool cvatom = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
-  for (const auto &q : ipairs) {
+  for (int k = 0; k < n_ipairs; k++) {
+    const squeeze::ImplicitPair &q = ipairs[k];
     double fc[3];
     for (int d = 0; d < 3; d++) {
       fc[d] = q.force * q.e[d];

@@ -237,11 +237,15 @@ template <int K> struct Sums {
 // The solver's loops: every pass over the pairs, the atoms or the degrees of freedom is one
 // for_each, sum or scan of a lambda. These run them in order on the host (the CPU style, the core
 // tests); the Kokkos style supplies the same members as parallel kernels on device vectors
-// (KOKKOS/squeeze_implicit_kokkos.h). No pass adds into another index's entry except through
-// fetch_add, once per solve (the incidence lists): per-atom sums are gathers, free of atomics.
+// (KOKKOS/squeeze_implicit_kokkos.h). No parallel pass adds into another index's entry except
+// through fetch_add, once per solve (the incidence lists): per-atom sums are gathers, free of
+// atomics. A pass that runs in order (in_order) may instead add each pair's terms into its
+// atoms' entries: the same sums, added in the same order (pair order, as the lists are sorted),
+// without the lists over every pair that the split would otherwise build for its two gathers.
 struct SerialExec {
   using Vec = std::vector<double>;
   using IVec = std::vector<int>;
+  static constexpr bool in_order = true;
   static double *data(Vec &v) { return v.data(); }
   static int *data(IVec &v) { return v.data(); }
   static void assign(Vec &v, std::size_t n, double value) { v.assign(n, value); }
@@ -365,7 +369,7 @@ template <class Exec, class Comm> class ImplicitSolver {
             A[k] = k;
           });
       nactive = npairs;
-      build_incidence(false);
+      if (!Exec::in_order) build_incidence(false);
       pair_counts[1] += bad.v[0];
       collect_coupled();
     }
@@ -424,7 +428,11 @@ template <class Exec, class Comm> class ImplicitSolver {
     // (INFINITY: no degree of freedom free)
     Exec::fit(pair_value, static_cast<std::size_t>(npairs));    // every entry set below
     Exec::assign(share, static_cast<std::size_t>(nall), 0.0);
-    Exec::fit(levels, SPLIT_LEVELS * static_cast<std::size_t>(nall));    // every entry set below
+    // in order: the pairs add into the level sums; else every entry is set by a gather
+    if (Exec::in_order)
+      Exec::assign(levels, SPLIT_LEVELS * static_cast<std::size_t>(nall), 0.0);
+    else
+      Exec::fit(levels, SPLIT_LEVELS * static_cast<std::size_t>(nall));
     double *Rt = Exec::data(pair_value), *Bu = Exec::data(share), *Lv = Exec::data(levels);
     const double *m = mdt;
     exec.for_each(
@@ -438,27 +446,32 @@ template <class Exec, class Comm> class ImplicitSolver {
           Rt[k] = fmax_(explicit_rate(q.law, V), explicit_rate(q.law, q.vstar));
         });
     nactive = npairs;
-    build_incidence(false);
+    if (!Exec::in_order) build_incidence(false);
     exec.for_each(
         nlocal, SQUEEZE_LAMBDA(const int i) {
           const double mi = fmax_(fmax_(m[3 * i], m[3 * i + 1]), m[3 * i + 2]);
           Bu[i] = mi == 0.0 ? INFINITY : 0.5 * mi;
         });
     comm.forward(Bu, 1);
-    // per atom and level: the sum of its pairs' rates at or below B 2^-l (every pair is active
-    // here, so the incidence lists' t is the pair index k)
-    const int *F = Exec::data(first), *I = Exec::data(incidence);
-    exec.for_each(
-        nall, SQUEEZE_LAMBDA(const int a) {
-          double sum[SPLIT_LEVELS];
-          for (int l = 0; l < SPLIT_LEVELS; l++) sum[l] = 0.0;
-          for (int x = F[a]; x < F[a + 1]; x++) {
-            const double c = Rt[I[x] >> 1];
-            double threshold = Bu[a];
-            for (int l = 0; l < SPLIT_LEVELS && c <= threshold; l++, threshold *= 0.5) sum[l] += c;
-          }
-          for (int l = 0; l < SPLIT_LEVELS; l++) Lv[SPLIT_LEVELS * a + l] = sum[l];
-        });
+    // per atom and level: the sum of its pairs' rates at or below B 2^-l, in pair order
+    if (Exec::in_order) {
+      exec.for_each(
+          npairs, SQUEEZE_LAMBDA(const int k) {
+            const ImplicitPair &q = P[k];
+            add_to_levels(Lv + SPLIT_LEVELS * q.i, Rt[k], Bu[q.i]);
+            if (q.to_j) add_to_levels(Lv + SPLIT_LEVELS * q.j, Rt[k], Bu[q.j]);
+          });
+    } else {
+      // every pair is active here, so the incidence lists' t is the pair index k
+      const int *F = Exec::data(first), *I = Exec::data(incidence);
+      exec.for_each(
+          nall, SQUEEZE_LAMBDA(const int a) {
+            double sum[SPLIT_LEVELS];
+            for (int l = 0; l < SPLIT_LEVELS; l++) sum[l] = 0.0;
+            for (int x = F[a]; x < F[a + 1]; x++) add_to_levels(sum, Rt[I[x] >> 1], Bu[a]);
+            for (int l = 0; l < SPLIT_LEVELS; l++) Lv[SPLIT_LEVELS * a + l] = sum[l];
+          });
+    }
     comm.reverse(Lv, SPLIT_LEVELS);
     // each owned atom's threshold, the largest whose sum fits its budget (0: none), to its ghosts
     exec.for_each(
@@ -500,22 +513,37 @@ template <class Exec, class Comm> class ImplicitSolver {
   {
     ImplicitPair *P = pairs;
     int *A = Exec::data(active);
-    // their loads, -sum of their forces on each atom (+e on i, -e on j), as the gradient adds;
-    // the incidence lists are every pair's here (t = k)
-    const int *F = Exec::data(first), *I = Exec::data(incidence);
-    Exec::fit(gext, 3 * static_cast<std::size_t>(nall));    // every entry set below
-    double *X = Exec::data(gext);
-    exec.for_each(
-        nall, SQUEEZE_LAMBDA(const int a) {
-          double sum[3] = {0.0, 0.0, 0.0};
-          for (int x = F[a]; x < F[a + 1]; x++) {
-            const ImplicitPair &q = P[I[x] >> 1];
-            if (q.coupled) continue;
-            const double w = (I[x] & 1) ? q.force : -q.force;
-            for (int c = 0; c < 3; c++) sum[c] += w * q.e[c];
-          }
-          for (int c = 0; c < 3; c++) X[3 * a + c] = sum[c];
-        });
+    // their loads, -sum of their forces on each atom (+e on i, -e on j), as the gradient adds,
+    // in pair order
+    double *X;
+    if (Exec::in_order) {
+      Exec::assign(gext, 3 * static_cast<std::size_t>(nall), 0.0);
+      X = Exec::data(gext);
+      exec.for_each(
+          npairs, SQUEEZE_LAMBDA(const int k) {
+            const ImplicitPair &q = P[k];
+            if (q.coupled) return;
+            for (int c = 0; c < 3; c++) X[3 * q.i + c] += -q.force * q.e[c];
+            if (q.to_j)
+              for (int c = 0; c < 3; c++) X[3 * q.j + c] += q.force * q.e[c];
+          });
+    } else {
+      // the incidence lists are every pair's here (t = k)
+      const int *F = Exec::data(first), *I = Exec::data(incidence);
+      Exec::fit(gext, 3 * static_cast<std::size_t>(nall));    // every entry set below
+      X = Exec::data(gext);
+      exec.for_each(
+          nall, SQUEEZE_LAMBDA(const int a) {
+            double sum[3] = {0.0, 0.0, 0.0};
+            for (int x = F[a]; x < F[a + 1]; x++) {
+              const ImplicitPair &q = P[I[x] >> 1];
+              if (q.coupled) continue;
+              const double w = (I[x] & 1) ? q.force : -q.force;
+              for (int c = 0; c < 3; c++) sum[c] += w * q.e[c];
+            }
+            for (int c = 0; c < 3; c++) X[3 * a + c] = sum[c];
+          });
+    }
     comm.reverse(X, 3);
     nactive = exec.scan(
         npairs, SQUEEZE_LAMBDA(const int k, int &partial, const bool final) {
@@ -523,11 +551,19 @@ template <class Exec, class Comm> class ImplicitSolver {
           if (final) A[partial] = k;
           partial += 1;
         });
-    // all coupled: the lists are those built above, without CG's pair data yet
-    if (nactive < npairs)
+    // all coupled: the lists are those built for the split, without CG's pair data yet
+    if (nactive < npairs || Exec::in_order)
       build_incidence(true);
     else
       pack_pair_data();
+  }
+
+  // a pair's rate c into an atom's level sums: levels l with c <= budget 2^-l (the first few,
+  // since the thresholds fall), added as 0 to the others: a fixed count, unrolled
+  static SQUEEZE_FUNCTION void add_to_levels(double *sum, double c, double budget)
+  {
+    double threshold = budget;
+    for (int l = 0; l < SPLIT_LEVELS; l++, threshold *= 0.5) sum[l] += c <= threshold ? c : 0.0;
   }
 
   // a damper's rate for the explicit step at speed V: the larger of the secant F / V and the

@@ -30,6 +30,7 @@ template <class DeviceType> struct KokkosExec {
   };
   using Vec = Vector<double>;
   using IVec = Vector<int>;
+  static constexpr bool in_order = false;    // parallel passes: per-atom sums are gathers
   template <class T> static T *data(Vector<T> &v) { return v.view.data(); }
   // the first n values set to `value`; reallocated only when n outgrows the vector (with room
   // to spare: the coupled pairs' vectors change size at every solve)
