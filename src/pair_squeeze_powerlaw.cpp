@@ -533,7 +533,7 @@ void PairSqueezePowerlaw::stable_step(int vflag)
   find_held_atoms();
   // accelerations from everything but lubrication (compute() added none) and held flags of the
   // owned atoms, sent to the ghosts; an atom that nothing moves keeps its velocity
-  accel.assign(4 * static_cast<std::size_t>(nall), 0.0);
+  accel.resize(4 * static_cast<std::size_t>(nall));    // owned set here, ghosts by the exchange
   for (int i = 0; i < nlocal; i++) {
     const double m = mass_of(i);
     const bool still = held[i] & 8;
@@ -542,12 +542,12 @@ void PairSqueezePowerlaw::stable_step(int vflag)
   }
   comm_array(accel.data(), 4, true);
   const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
-  vstar.assign(n3, 0.0);
+  vstar.resize(n3);
   for (int i = 0; i < nall; i++)
     for (int d = 0; d < 3; d++) vstar[3 * i + d] = v[i][d] + dt * accel[4 * i + d];
   // masses per degree of freedom (0: held), the guess v(n-1/2) - v*, the pairs
-  mdt.assign(3 * static_cast<std::size_t>(nlocal), 0.0);
-  usol.assign(n3, 0.0);
+  mdt.resize(3 * static_cast<std::size_t>(nlocal));
+  usol.resize(n3);    // owned set here, ghosts by the solver's first exchange
   for (int i = 0; i < nlocal; i++) {
     const double m = mass_of(i);
     for (int d = 0; d < 3; d++) {

@@ -584,9 +584,11 @@ template <class Exec, class Comm> class ImplicitSolver {
   void solve_coupled(double *u, const ImplicitSettings &set, ImplicitStats &st)
   {
     const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
-    Exec::assign(g, n3, 0.0);
+    // g, the CG vectors and the blocks are read only where a pass over the solve's atoms wrote
+    // them (their ghosts: by the exchanges); p is zero outside them, since u moves along it
+    Exec::fit(g, n3);
     Exec::assign(p, n3, 0.0);
-    Exec::assign(pair_value, static_cast<std::size_t>(npairs), 0.0);
+    Exec::fit(pair_value, static_cast<std::size_t>(npairs));    // set by a line's first point
     const int *A = Exec::data(active);
     find_coupled_atoms(u);
     // no pair coupled on any rank: every atom's u is -X dt / m, which solves Phi exactly
@@ -1014,7 +1016,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   // 3x3 blocks of H per owned atom, inverted (held rows and columns: identity)
   void build_preconditioner()
   {
-    Exec::assign(block, 6 * static_cast<std::size_t>(nall), 0.0);
+    Exec::fit(block, 6 * static_cast<std::size_t>(nall));
     double *Bl = Exec::data(block);
     const double *H = Exec::data(hot);
     const int *F = Exec::data(first), *I = Exec::data(incidence);
@@ -1104,10 +1106,10 @@ template <class Exec, class Comm> class ImplicitSolver {
   {
     const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
     build_preconditioner();
-    Exec::assign(r, n3, 0.0);
-    Exec::assign(z, n3, 0.0);
-    Exec::assign(d, n3, 0.0);
-    Exec::assign(q, n3, 0.0);
+    Exec::fit(r, n3);
+    Exec::fit(z, n3);
+    Exec::fit(d, n3);
+    Exec::fit(q, n3);
     Exec::assign(p, n3, 0.0);
     double *R = Exec::data(r), *Z = Exec::data(z), *D = Exec::data(d), *Q = Exec::data(q),
            *Pv = Exec::data(p);
