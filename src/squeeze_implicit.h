@@ -443,7 +443,7 @@ template <class Exec, class Comm> class ImplicitSolver {
           A[k] = k;
           const double V = q.vstar + pair_approach(q, u);
           q.speed = V;
-          Rt[k] = fmax_(explicit_rate(q.law, V), explicit_rate(q.law, q.vstar));
+          Rt[k] = explicit_rate(q.law, rate_speed(q.law, V, q.vstar));
         });
     nactive = npairs;
     if (!Exec::in_order) build_incidence(false);
@@ -579,6 +579,14 @@ template <class Exec, class Comm> class ImplicitSolver {
     return L.n > 1.0 ? L.n * L.A * power / s : L.A * power / s;
   }
   static SQUEEZE_FUNCTION double fmax_(double a, double b) { return a > b ? a : b; }
+  // of two speeds, the one with the larger explicit rate: the rate grows with |V| for n > 1 and
+  // falls for n < 1 (through vreg too, where it is the linear law's slope), so one power serves
+  static SQUEEZE_FUNCTION double rate_speed(const DamperLaw &L, double V1, double V2)
+  {
+    const double s1 = std::fabs(V1), s2 = std::fabs(V2);
+    if (L.n > 1.0) return s1 > s2 ? s1 : s2;
+    return s1 < s2 ? s1 : s2;
+  }
 
   // the Newton iterations with guard rounds over the coupled pairs
   void solve_coupled(double *u, const ImplicitSettings &set, ImplicitStats &st)
