@@ -362,8 +362,33 @@ struct PairComm {
   {
     MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
   }
+  void restrict_to(const double *atom_flags) { pair->restrict_comm(atom_flags); }
 };
 }    // namespace
+
+// The solver's restriction: from here the exchanges carry only the atoms whose flag is > 0
+// (nullptr: all). Both sides of an exchange hold the same flags (a ghost's is its owner's), so
+// the k-th value that one side packs is the k-th that the other unpacks; the message is shorter
+// than the receive's bound, which MPI allows. Each swap's flagged atoms are listed at its first
+// use (by its send list, or its range of ghosts) and reused until the flags change.
+void PairSqueezePowerlaw::restrict_comm(const double *atom_flags)
+{
+  comm_mask = atom_flags;
+  comm_subsets.clear();
+}
+
+const std::vector<int> &PairSqueezePowerlaw::comm_subset(const int *list_, int first, int n)
+{
+  for (const auto &s : comm_subsets)
+    if (s.list == list_ && s.first == first && s.n == n) return s.atoms;
+  comm_subsets.push_back({list_, first, n, {}});
+  std::vector<int> &atoms = comm_subsets.back().atoms;
+  for (int k = 0; k < n; k++) {
+    const int a = list_ ? list_[k] : first + k;
+    if (comm_mask[a] > 0.0) atoms.push_back(a);
+  }
+  return atoms;
+}
 
 void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
 {
@@ -377,12 +402,18 @@ void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
 }
 
 // The solve exchanges one array per CG iteration twice, most often 3 wide: that width unrolled,
-// and the contiguous sides as block copies.
+// and the contiguous sides as block copies; restricted, the flagged atoms of the swap.
 int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/,
                                            int * /*pbc*/)
 {
   const int w = comm_width;
   const double *const data = comm_ptr;
+  if (comm_mask) {
+    int m = 0;
+    for (const int a : comm_subset(list_, -1, n))
+      for (int c = 0; c < w; c++) buf[m++] = data[w * static_cast<bigint>(a) + c];
+    return m;
+  }
   if (w == 3) {
     for (int k = 0; k < n; k++) {
       const double *const a = data + 3 * static_cast<bigint>(list_[k]);
@@ -400,12 +431,24 @@ int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /
 void PairSqueezePowerlaw::unpack_forward_comm(int n, int first, double *buf)
 {
   const int w = comm_width;
+  if (comm_mask) {
+    int m = 0;
+    for (const int a : comm_subset(nullptr, first, n))
+      for (int c = 0; c < w; c++) comm_ptr[w * static_cast<bigint>(a) + c] = buf[m++];
+    return;
+  }
   std::copy(buf, buf + w * n, comm_ptr + w * static_cast<bigint>(first));
 }
 
 int PairSqueezePowerlaw::pack_reverse_comm(int n, int first, double *buf)
 {
   const int w = comm_width;
+  if (comm_mask) {
+    int m = 0;
+    for (const int a : comm_subset(nullptr, first, n))
+      for (int c = 0; c < w; c++) buf[m++] = comm_ptr[w * static_cast<bigint>(a) + c];
+    return m;
+  }
   const double *const from = comm_ptr + w * static_cast<bigint>(first);
   std::copy(from, from + w * n, buf);
   return w * n;
@@ -415,6 +458,12 @@ void PairSqueezePowerlaw::unpack_reverse_comm(int n, int *list_, double *buf)
 {
   const int w = comm_width;
   double *const data = comm_ptr;
+  if (comm_mask) {
+    int m = 0;
+    for (const int a : comm_subset(list_, -1, n))
+      for (int c = 0; c < w; c++) data[w * static_cast<bigint>(a) + c] += buf[m++];
+    return;
+  }
   if (w == 3) {
     for (int k = 0; k < n; k++) {
       double *const a = data + 3 * static_cast<bigint>(list_[k]);

@@ -134,6 +134,15 @@ class PairSqueezePowerlaw : public Pair {
   // pair-owned communication of one per-atom array of comm_width doubles
   double *comm_ptr;
   int comm_width;
+  // the solver's restriction (restrict_comm): the flags, and per swap the atoms that travel
+  const double *comm_mask = nullptr;
+  struct CommSubset {
+    const int *list;    // the swap's send list (pack forward, unpack reverse), or nullptr and
+    int first, n;       // its ghosts first .. first + n (unpack forward, pack reverse)
+    std::vector<int> atoms;
+  };
+  std::vector<CommSubset> comm_subsets;
+  const std::vector<int> &comm_subset(const int *list_, int first, int n);
 
   // stiffness diagnostic: smallest pair relaxation time tau = m_eff / (dF/dV), at set-up and
   // every check_every steps (0: set-up only); pvector = {tau_min, dt / tau_min}
@@ -162,6 +171,7 @@ class PairSqueezePowerlaw : public Pair {
   // ID of the internal fix of this instance's stable mode
   std::string stable_fix_id() const { return "SQUEEZE_STABLE_" + std::to_string(instance_me); }
   void comm_array(double *data, int width, bool forward);
+  void restrict_comm(const double *atom_flags);
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;

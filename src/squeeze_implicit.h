@@ -294,6 +294,8 @@ struct SerialExec {
      void forward(double *data, int width);  // owners' values -> their ghost copies
      void reverse(double *data, int width);  // ghost entries added to their owners
      void sum(double *data, int count);      // global sums, in place
+     void restrict_to(const double *flags);  // from here exchange only atoms with flag > 0
+                                             // (nullptr: all); may ignore it and send all
    Arrays hold `width` values per atom, owned atoms first (nlocal), then ghosts (nall), in the
    memory Exec's loops run in. mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one.
    u[3 nall]: on entry the last drift's velocities minus v* (the explicit pairs' speeds and the
@@ -606,6 +608,18 @@ template <class Exec, class Comm> class ImplicitSolver {
       st.guard_violations = 0;
       return;
     }
+    // from here every exchange serves the coupled pairs' atoms alone: where they are a list,
+    // only theirs travel (every other ghost's values are never read; p is zero there)
+    if (!all_atoms) comm.restrict_to(Exec::data(atom_coupled));
+    newton_rounds(u, set, st);
+    comm.restrict_to(nullptr);
+  }
+
+  // Newton's iterations and the guard rounds from u
+  void newton_rounds(double *u, const ImplicitSettings &set, ImplicitStats &st)
+  {
+    const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+    const int *A = Exec::data(active);
     // One pass for three things. The guess or zero (v = v*) for the coupled atoms, whichever has
     // the lower Phi. The speed scale of the scene: RMS over the pairs of the approach speeds that
     // v* and u give. Whether Phi is quadratic (every coupled damper linear, n = 1; the guard is

@@ -16,6 +16,7 @@ struct SerialComm {
   void forward(double *, int) {}
   void reverse(double *, int) {}
   void sum(double *, int) {}
+  void restrict_to(const double *) {}
 };
 
 // Lubrication forces (3 per sphere) of one implicit step at s.x, with s.v the velocity of the

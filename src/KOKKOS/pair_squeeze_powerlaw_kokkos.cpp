@@ -572,6 +572,7 @@ template <class DeviceType> struct SqueezeKokkosComm {
   {
     MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
   }
+  void restrict_to(const double *) {}    // every atom travels (the device buffers' copies)
 };
 }    // namespace
 
