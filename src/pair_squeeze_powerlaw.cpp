@@ -638,8 +638,8 @@ void PairSqueezePowerlaw::stable_step(int vflag)
   }
 
   PairComm pc{this, world, force->newton_pair != 0};
-  squeeze::ImplicitSolver<squeeze::SerialExec, PairComm> solver(
-      ipairs.data(), n_ipairs, nlocal, nall, mdt.data(), pc, iwork);
+  squeeze::ImplicitSolver<squeeze::SerialExec, PairComm> solver(ipairs.data(), n_ipairs, nlocal,
+                                                                nall, mdt.data(), pc, iwork);
   squeeze::ImplicitSettings set;
   set.tol = stable_tol;
   set.max_newton = stable_iter;

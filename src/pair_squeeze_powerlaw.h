@@ -101,7 +101,7 @@ class PairSqueezePowerlaw : public Pair {
   bool implicit_now() const;    // stable yes and dynamics (minimisation: plain forces)
   std::vector<double> accel;    // per atom x 4: non-lubrication acceleration, held flag
   std::vector<double> vstar, mdt, usol, fimpl;    // per atom x 3 (mdt: owned)
-  std::vector<squeeze::ImplicitPair> ipairs;    // [0, n_ipairs): this step's pairs
+  std::vector<squeeze::ImplicitPair> ipairs;      // [0, n_ipairs): this step's pairs
   int n_ipairs = 0;
   squeeze::ImplicitWorkspace<squeeze::SerialExec> iwork;
   std::vector<int> held;    // per owned atom: bits 0-2 force set by a fix, bit 3 not moved

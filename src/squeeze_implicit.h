@@ -130,17 +130,17 @@ SQUEEZE_FUNCTION double damper_potential_from_force(const DamperLaw &L, double V
 // tau_min the split's passes over all pairs are most of a step's cost); what follows from other
 // members (the pair's weight, the guard's penalty, the Newton cap) is not stored.
 struct ImplicitPair {
-  int i = 0, j = 0;          // local atom indices; j may be a ghost
-  signed char to_j = 1;      // 1: this rank adds the pair's terms to j (j owned, or newton on)
-  signed char coupled = 1;   // 1: an unknown of the coupled solve; 0: stepped explicitly
-  signed char pinned = 0;    // 1: kept in the coupled solve (its explicit step broke the guard)
-  double e[3] = {0, 0, 0};   // unit normal (x_i - x_j) / r
+  int i = 0, j = 0;           // local atom indices; j may be a ghost
+  signed char to_j = 1;       // 1: this rank adds the pair's terms to j (j owned, or newton on)
+  signed char coupled = 1;    // 1: an unknown of the coupled solve; 0: stepped explicitly
+  signed char pinned = 0;     // 1: kept in the coupled solve (its explicit step broke the guard)
+  double e[3] = {0, 0, 0};    // unit normal (x_i - x_j) / r
   DamperLaw law;
-  double vstar = 0.0;           // approach speed that the other forces alone give
-  double v_max = INFINITY;      // gap guard: target bound on V (INFINITY: no guard)
-  double v_accept = INFINITY;   // gap guard: accepted bound on V
-  double lambda = 0.0;          // gap guard: multiplier
-  double mu_dt = INFINITY;      // reduced mass / dt: scales the guard's penalty and the cap
+  double vstar = 0.0;            // approach speed that the other forces alone give
+  double v_max = INFINITY;       // gap guard: target bound on V (INFINITY: no guard)
+  double v_accept = INFINITY;    // gap guard: accepted bound on V
+  double lambda = 0.0;           // gap guard: multiplier
+  double mu_dt = INFINITY;       // reduced mass / dt: scales the guard's penalty and the cap
   // per iterate; an explicit pair's speed is that of the last drift, and its force F there
   double speed = 0.0;         // V at the current iterate
   double last_speed = 0.0;    // V at the iterate before (n < 1: sign changes)
@@ -491,8 +491,8 @@ template <class Exec, class Comm> class ImplicitSolver {
         SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
           ImplicitPair &q = P[k];
           const double V = q.speed;
-          const bool explicit_ok = Rt[k] <= Bu[q.i] && Rt[k] <= Bu[q.j] && !(V > q.v_max) &&
-              !(q.vstar > q.v_max);
+          const bool explicit_ok =
+              Rt[k] <= Bu[q.i] && Rt[k] <= Bu[q.j] && !(V > q.v_max) && !(q.vstar > q.v_max);
           const double w = q.weight();
           acc.v[0] += w;
           if (explicit_ok) {
@@ -642,8 +642,8 @@ template <class Exec, class Comm> class ImplicitSolver {
             const double F = damper_force(qq.law, V), F0 = damper_force(qq.law, V0);
             acc.v[0] +=
                 qq.weight() * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
-            acc.v[1] +=
-                qq.weight() * (damper_potential_from_force(qq.law, V0, F0) + guard_potential(qq, V0));
+            acc.v[1] += qq.weight() *
+                (damper_potential_from_force(qq.law, V0, F0) + guard_potential(qq, V0));
             acc.v[2] += qq.weight() * (qq.vstar * qq.vstar + V * V);
             acc.v[3] += qq.weight() * (qq.vstar * qq.vstar + V0 * V0);
             acc.v[4] += 2.0 * qq.weight();
