@@ -300,7 +300,7 @@ struct SerialExec {
    memory Exec's loops run in. mdt[3 nlocal]: m / dt per degree of freedom, 0 for a held one.
    u[3 nall]: on entry the last drift's velocities minus v* (the explicit pairs' speeds and the
    initial guess; held entries 0; ghosts are filled here), on return the solution.
-   pairs[npairs]: the pairs, whose speed, slope and force the solve leaves at the solution.
+   pairs[npairs]: the pairs, whose speed and force the solve leaves at the solution.
    Widths: up to 3 forward and SPLIT_LEVELS (8) reverse.
    Every loop body is a lambda that sees locals only (the solver object stays on the host), so
    the members are public: CUDA's device lambdas may not sit in private member functions. */
