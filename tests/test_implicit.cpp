@@ -224,6 +224,49 @@ TEST(ImplicitSolve, HeldSphereIsNotMovedAndGuardKeepsTheGap)
   EXPECT_GE(v1, s.v[3] + dt * s.load[3] / s.mass[1]);    // only slowed down
 }
 
+TEST(ImplicitSolve, PinnedPairJoinsTheCoupledSolve)
+{
+  // A - B - C on a line, at rest: B-C (gap 0.012, floor 0.01) is stiff and coupled, A-B (gap
+  // 0.05) is soft and explicit (its rate, near the Reynolds 3 pi R^2 / (2 s) = 24, is under each
+  // atom's budget m / (2 dt) = 33), with force F(0) = 0. C is driven hard onto B: the coupled
+  // step sends B into A faster than A-B's gap allows, so A-B is pinned and the step solved again
+  // with both pairs coupled. That is then the step of stable_pairs all, solved without the
+  // split (the guard is not binding at the solution, which is then unique): the same forces.
+  // With a tenth of the load nothing is pinned, and the forces differ.
+  Spheres s;
+  s.n = 1.0;
+  s.smin = 0.01;
+  s.form = octave_form(1.0);
+  s.add(0, 0, 0, 1.0, 1.0);
+  s.add(1.05, 0, 0, 1.0, 1.0);
+  s.add(2.062, 0, 0, 1.0, 1.0);
+  s.load[6] = -2e3;
+  const double dt = 0.008;
+  ImplicitSettings set;
+  set.tol = 1e-12;
+  ImplicitStats st, st_all;
+  std::vector<squeeze::ImplicitPair> pairs;
+  const auto f = squeeze_test::implicit_forces(s, dt, set, &st, &pairs);
+  ASSERT_EQ(pairs.size(), 2u);
+  // the premise: A-B (pair 0) was explicit by the split and pinned by its gap guard
+  EXPECT_EQ(pairs[0].pinned, 1);
+  EXPECT_EQ(pairs[0].coupled, 1);
+  EXPECT_TRUE(st.converged) << st.residual;
+  EXPECT_EQ(st.guard_violations, 0);
+  EXPECT_DOUBLE_EQ(st.coupled_pairs, 2.0);
+  // every gap stays above half the floor; momentum
+  std::vector<double> v1(9);
+  for (int k = 0; k < 9; k++) v1[k] = s.v[k] + dt * (s.load[k] + f[k]) / s.mass[k / 3];
+  EXPECT_GE(0.05 - dt * (v1[0] - v1[3]), 0.5 * s.smin);
+  EXPECT_GE(0.012 - dt * (v1[3] - v1[6]), 0.5 * s.smin);
+  EXPECT_LT(0.05 - dt * (v1[0] - v1[3]), 0.05 - 1e-3);    // B did move onto A
+  EXPECT_NEAR(f[0] + f[3] + f[6], 0.0, 1e-9 * std::fabs(f[0]));
+  set.stiff_only = false;
+  const auto f_all = squeeze_test::implicit_forces(s, dt, set, &st_all);
+  EXPECT_TRUE(st_all.converged);
+  for (int k = 0; k < 9; k++) EXPECT_NEAR(f[k], f_all[k], 1e-8 * std::fabs(s.load[6])) << k;
+}
+
 TEST(ImplicitTrajectory, ThreeSphereChainAgainstRK4)
 {
   // the chain: d = 1, density 1, gaps 0.1, K = 1, n = 1, unit loads on the end spheres
