@@ -599,7 +599,6 @@ template <class Exec, class Comm> class ImplicitSolver {
     Exec::fit(g, n3);
     Exec::assign(p, n3, 0.0);
     Exec::fit(pair_value, static_cast<std::size_t>(npairs));    // set by a line's first point
-    const int *A = Exec::data(active);
     find_coupled_atoms(u);
     // no pair coupled on any rank: every atom's u is -X dt / m, which solves Phi exactly
     if (pair_counts[1] == 0.0) {
