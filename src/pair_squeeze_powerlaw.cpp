@@ -558,7 +558,6 @@ template <FormKind KIND, squeeze::PowKind P> void PairSqueezePowerlaw::build_imp
       const double mj = rmass ? rmass[j] : mass[type[j]];
       const double mu = squeeze::implicit_reduced_mass(mi, mj, held_i, acc[4 * j + 3] != 0.0);
       squeeze::ImplicitPair &q = pairs[k++];
-      q = squeeze::ImplicitPair();
       squeeze::implicit_pair<KIND, P>(q, p, del, std::sqrt(rsq), radi, radius[j], vs + 3 * i,
                                       vs + 3 * j, mu, dt);
       q.i = i;

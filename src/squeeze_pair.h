@@ -177,14 +177,15 @@ SQUEEZE_FUNCTION double implicit_reduced_mass(double mi, double mj, bool held_i,
 // x_j at centre distance r, vstar_i/j the atoms' velocities that the other forces alone give.
 // The caller sets i, j and to_j, which depend on its neighbour list. No cap of vreg auto: the
 // implicit step needs none, and the cap, which depends on dt, would bias the force; an explicit
-// vreg is kept. q: a default-constructed pair, filled where it lies (in the pair array: a pair
-// built on the stack and copied there costs a stalled load per 16 bytes, the copy reading what
-// the 8-byte stores of its fields have not yet written back).
+// vreg is kept. q is reset and filled where it lies (in the pair array: a pair built on the stack
+// and copied there costs a stalled load per 16 bytes, the copy reading what the 8-byte stores of
+// its fields have not yet written back).
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION void implicit_pair(ImplicitPair &q, const PairParams &p, const double *del,
                                     double r, double radi, double radj, const double *vstar_i,
                                     const double *vstar_j, double mu, double dt)
 {
+  q = ImplicitPair();
   PairGeometry geo;
   const double A = pair_damper_coefficient<KIND, P>(p, r, radi, radj, geo);
   for (int d = 0; d < 3; d++) q.e[d] = del[d] * geo.rinv;

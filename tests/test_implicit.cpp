@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <initializer_list>
 
 using namespace squeeze;
 using squeeze_test::Spheres;
@@ -24,6 +25,23 @@ const FilmForm *octave_form(double n)
   stores.reserve(16);
   stores.push_back(make_film_form(file.form, *file.find(n)));
   return &stores.back().form;
+}
+
+// unit spheres (d = 1, density 1) on the x axis with these surface gaps, n = 1, floor 0.01: the
+// gap-guard scenes
+Spheres newtonian_row(std::initializer_list<double> gaps)
+{
+  Spheres s;
+  s.n = 1.0;
+  s.smin = 0.01;
+  s.form = octave_form(1.0);
+  double x = 0.0;
+  s.add(x, 0, 0, 1.0, 1.0);
+  for (const double gap : gaps) {
+    x += 1.0 + gap;
+    s.add(x, 0, 0, 1.0, 1.0);
+  }
+  return s;
 }
 
 double kinetic(const Spheres &s, const std::vector<double> &v)
@@ -202,12 +220,7 @@ TEST(ImplicitSolve, HeldSphereIsNotMovedAndGuardKeepsTheGap)
 {
   // a sphere driven hard onto a held one at a huge step: held stays at rest (u = 0), the gap
   // guard keeps the gap above half the floor
-  Spheres s;
-  s.n = 1.0;
-  s.smin = 0.01;
-  s.form = octave_form(1.0);
-  s.add(0, 0, 0, 1.0, 1.0);
-  s.add(1.05, 0, 0, 1.0, 1.0);
+  Spheres s = newtonian_row({0.05});
   s.held[0] = 1;
   s.load[3] = -1e3;
   s.v[3] = -5.0;
@@ -233,13 +246,7 @@ TEST(ImplicitSolve, PinnedPairJoinsTheCoupledSolve)
   // with both pairs coupled. That is then the step of stable_pairs all, solved without the
   // split (the guard is not binding at the solution, which is then unique): the same forces.
   // With a tenth of the load nothing is pinned, and the forces differ.
-  Spheres s;
-  s.n = 1.0;
-  s.smin = 0.01;
-  s.form = octave_form(1.0);
-  s.add(0, 0, 0, 1.0, 1.0);
-  s.add(1.05, 0, 0, 1.0, 1.0);
-  s.add(2.062, 0, 0, 1.0, 1.0);
+  Spheres s = newtonian_row({0.05, 0.012});
   s.load[6] = -2e3;
   const double dt = 0.008;
   ImplicitSettings set;

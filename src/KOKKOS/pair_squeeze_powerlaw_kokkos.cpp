@@ -772,7 +772,6 @@ void PairSqueezePowerlawKokkos<DeviceType>::build_implicit_pairs_kk()
           const double mu = squeeze::implicit_reduced_mass(m_(i), m_(j), accel_(4 * i + 3) != 0.0,
                                                            accel_(4 * j + 3) != 0.0);
           squeeze::ImplicitPair &q = pairs(k++);
-          q = squeeze::ImplicitPair();
           squeeze::implicit_pair<KIND, P>(q, p, del, sqrt(rsq), radius_(i), radius_(j),
                                           &vstar_(3 * i), &vstar_(3 * j), mu, dt);
           q.i = i;
