@@ -745,7 +745,8 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
   const double *const radius = atom->radius;
   const int *const type = atom->type;
   const int stride = atom_ntypes + 1;
-  // the law as this mode applies it: the stable mode has no vreg auto cap (see stable_step)
+  // the law as this mode applies it: the stable mode has no vreg auto cap (see stable_step), and
+  // for n < 1 its linear law below the speed of STOP_RATIO
   const bool capping = !implicit_now();
   double tau = INFINITY;
   for (int ii = 0; ii < list->inum; ii++) {
@@ -771,9 +772,10 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
       const double speed = std::fabs(geo.vn);
       if (speed == 0.0) continue;
       // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-      const double damping = geo.capped ? stop
-                                        : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
-      tau = std::fmin(tau, squeeze::relaxation_time(mi * mj / (mi + mj), damping));
+      double damping = geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      const double mu = mi * mj / (mi + mj);
+      if (!capping) damping = squeeze::implicit_damping(damping, p.n, mu, update->dt);
+      tau = std::fmin(tau, squeeze::relaxation_time(mu, damping));
     }
   }
   double all = tau;

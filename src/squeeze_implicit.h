@@ -186,11 +186,34 @@ SQUEEZE_FUNCTION double guard_potential(const ImplicitPair &p, double V)
   return (t * t - p.lambda * p.lambda) / (2.0 * p.rho());
 }
 
-// The solve's settings of a pair with surface gap `gap`, gap floor `floor` and reduced mass mu
-// (the free atom's mass where the other is held): the gap guard while the gap is above the floor
-// (penalty ImplicitPair::rho()), and the scale of the Newton matrix's cap (k_cap()).
-SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, double mu,
-                                     double dt)
+// The stiffest damping that the stable mode takes for n < 1: below the speed at which the power
+// law's secant rate F / V reaches STOP_RATIO mu / dt (the pair would relax in dt / 1e4, and one
+// backward-Euler step takes 1e4 off its speed either way) the law is linear at that rate.
+// Without it the rate A |V|^(n-1) is unbounded as pairs stop, Newton's steps no longer reduce
+// the force residual, and the forces of the unconverged iterate can raise the kinetic energy. A
+// 19-sphere cluster (n = 0.5, vreg 0, no load) moving at random at 100 tau_min of its start
+// (ImplicitTrajectory.ShearThinningClusterComesToRestConverged) left 64 of 200 solves
+// unconverged, and its kinetic energy rose in a step; with a ratio of 1e8 75, 1e6 40, 1e4
+// none (11 Newton iterations per solve). A 1000-sphere suspension coming to rest at 100 tau_min
+// (bench/in.stable-cost) left 37 of 60 unconverged (residuals up to 0.96) and its kinetic
+// energy rose 20x between two reports; 1e4: none. The price: a loaded pair whose quasi-static
+// speed is below that speed, at dt above n 1e4 of its tau, moves at the linear law's speed.
+constexpr double STOP_RATIO = 1e4;
+
+// A pair's damping dF/dV as the stable mode takes it (reduced mass mu): for n < 1 at most the
+// linear law's STOP_RATIO mu / dt; the relaxation time that both styles report
+SQUEEZE_FUNCTION double implicit_damping(double damping, double n, double mu, double dt)
+{
+  const double most = STOP_RATIO * mu / dt;
+  return n < 1.0 && damping > most ? most : damping;
+}
+
+// The solve's settings of a pair (its law set) with surface gap `gap`, gap floor `floor` and
+// reduced mass mu (the free atom's mass where the other is held): the gap guard while the gap is
+// above the floor (penalty ImplicitPair::rho()), the scale of the Newton matrix's cap (k_cap()),
+// and for n < 1 the linear law below the speed of STOP_RATIO (where it exceeds vreg).
+SQUEEZE_FUNCTION void implicit_pair_settings(ImplicitPair &p, double gap, double floor, double mu,
+                                             double dt)
 {
   // one division (hoisted out of a loop over pairs with the same dt), not three per pair
   const double per_dt = 1.0 / dt;
@@ -198,6 +221,15 @@ SQUEEZE_FUNCTION void implicit_guard(ImplicitPair &p, double gap, double floor, 
   if (gap > floor) {
     p.v_max = (gap - 0.75 * floor) * per_dt;
     p.v_accept = (gap - 0.5 * floor) * per_dt;
+  }
+  if (p.law.n < 1.0 && p.law.A > 0.0) {
+    // A v^(n-1) = STOP_RATIO mu / dt
+    const double rate = STOP_RATIO * p.mu_dt, ratio = p.law.A / rate;
+    const double v = p.law.n == 0.5 ? ratio * ratio : std::pow(ratio, 1.0 / (1.0 - p.law.n));
+    if (v > p.law.vreg) {
+      p.law.vreg = v;
+      p.law.lin = rate;
+    }
   }
 }
 

@@ -176,8 +176,9 @@ SQUEEZE_FUNCTION double implicit_reduced_mass(double mi, double mj, bool held_i,
 // Stable mode: the coupled step's pair at its frozen geometry, for both pair styles; del = x_i -
 // x_j at centre distance r, vstar_i/j the atoms' velocities that the other forces alone give.
 // The caller sets i, j and to_j, which depend on its neighbour list. No cap of vreg auto: the
-// implicit step needs none, and the cap, which depends on dt, would bias the force; an explicit
-// vreg is kept. q is reset and filled where it lies (in the pair array: a pair built on the stack
+// implicit step's own low-speed law for n < 1 (STOP_RATIO) binds only at speeds 1e4 times
+// stiffer than the step, where vreg auto's would bias the force by O(dt); an explicit vreg is
+// kept where it is larger. q is reset and filled where it lies (in the pair array: a pair built on the stack
 // and copied there costs a stalled load per 16 bytes, the copy reading what the 8-byte stores of
 // its fields have not yet written back).
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
@@ -192,7 +193,7 @@ SQUEEZE_FUNCTION void implicit_pair(ImplicitPair &q, const PairParams &p, const 
   q.law = damper_law(A, p.n, p.vreg);
   q.vstar = 0.0;
   for (int d = 0; d < 3; d++) q.vstar -= (vstar_i[d] - vstar_j[d]) * q.e[d];
-  implicit_guard(q, geo.gap, geo.floor, mu, dt);
+  implicit_pair_settings(q, geo.gap, geo.floor, mu, dt);
 }
 
 // Stable mode: the pair virial (xx yy zz xy xz yz) of the force `force` (> 0 repulsive) along

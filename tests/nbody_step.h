@@ -56,7 +56,7 @@ inline std::vector<double> implicit_forces(const Spheres &s, double dt,
                                     : s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
       const double R = 2 * s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]);
       const double floor = std::fmax(s.smin, 1e-9 * R);
-      squeeze::implicit_guard(p, gap, floor, mu, dt);
+      squeeze::implicit_pair_settings(p, gap, floor, mu, dt);
       pairs.push_back(p);
     }
   SerialComm comm;

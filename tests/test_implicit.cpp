@@ -312,3 +312,43 @@ TEST(ImplicitTrajectory, ThreeSphereChainAgainstRK4)
       }
   }
 }
+
+TEST(ImplicitTrajectory, ShearThinningClusterComesToRestConverged)
+{
+  // n = 0.5 without vreg: the damping A |V|^(n-1) of a pair grows without bound as it stops.
+  // A 19-sphere cluster moving at random, with no other force, at 100 tau_min of its start: its
+  // pairs' approach comes to rest (sliding, which normal lubrication does not resist, stays),
+  // every solve converges (STOP_RATIO; without it 64 of 200 do not) and the kinetic energy of
+  // the drift velocities never rises (without it, it does).
+  Spheres s = squeeze_test::make_cluster(0.1, 1.0, 0.5, 0.5, 7);
+  s.form = octave_form(0.5);
+  std::fill(s.load.begin(), s.load.end(), 0.0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (auto &v : s.v) v = 0.1 * U(rng);
+  std::vector<double> a;
+  double tau_min = 0;
+  s.accelerations(s.x, s.v, a, &tau_min);
+  ImplicitSettings set;    // the pair style's defaults: tol 1e-10, 50 Newton iterations
+  squeeze_test::VerletImplicit run(s, 100 * tau_min, set);
+  const double start = kinetic(run.s, run.s.v);
+  double last = INFINITY, rises = 0;
+  int unconverged = 0;
+  for (int step = 0; step < 200; step++) {
+    run.kick();
+    const double e = kinetic(run.s, run.s.v);    // the drift's
+    if (e > last) rises = std::fmax(rises, e / last);
+    last = e;
+    for (std::size_t q = 0; q < run.s.x.size(); q++) run.s.x[q] += run.dt * run.s.v[q];
+    run.converged = true;
+    run.f = run.forces();
+    if (!run.converged) ++unconverged;
+    run.kick();
+  }
+  EXPECT_EQ(unconverged, 0);
+  EXPECT_EQ(rises, 0) << "largest rise of the kinetic energy in one step, x";
+  EXPECT_LT(last, 0.2 * start);    // the approach dissipated
+  std::printf("after 200 steps: kinetic energy %.3g of its start, %d solves: newton %.3g cg %.3g\n",
+              last / start, run.solves, double(run.newton) / run.solves,
+              double(run.cg) / run.solves);
+}

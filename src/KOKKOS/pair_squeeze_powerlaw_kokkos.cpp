@@ -341,7 +341,8 @@ template <class DeviceType> struct SqueezePairScan {
 template <class DeviceType, FormKind KIND>
 struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
   typedef double value_type;
-  int capping = 1;    // the law as the mode applies it: the stable mode has no vreg auto cap
+  int capping = 1;    // the law as the mode applies it: the stable mode has no vreg auto cap (and
+                      // its linear law below the speed of STOP_RATIO for n < 1)
   KOKKOS_INLINE_FUNCTION void init(double &tau) const { tau = INFINITY; }
   KOKKOS_INLINE_FUNCTION void join(SQUEEZE_KK_JOIN_ARGS(double, tau, other)) const
   {
@@ -365,9 +366,10 @@ struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
       if (speed == 0.0) continue;
       if (F < 0.0) F = -F;
       // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-      const double damping = geo.capped ? stop
-                                        : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
-      const double t = squeeze::relaxation_time(m[i] * m[j] / (m[i] + m[j]), damping);
+      double damping = geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+      const double mu = m[i] * m[j] / (m[i] + m[j]);
+      if (!capping) damping = squeeze::implicit_damping(damping, p.n, mu, this->dt);
+      const double t = squeeze::relaxation_time(mu, damping);
       if (t < tau) tau = t;
     }
   }
