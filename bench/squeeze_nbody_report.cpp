@@ -46,7 +46,8 @@ squeeze_test::Spheres quasi_static(squeeze_test::Spheres s)
 }
 
 // wall seconds per step of `steps` steps of a suspension deck
-double suspension_step(double n, const std::string &style, double dt, int steps, double *tau_out)
+double suspension_step(double n, const std::string &style, double dt, int steps, double *tau_out,
+                       double *unconverged = nullptr)
 {
   const char *args[] = {"bench", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
   auto *lmp = new LAMMPS_NS::LAMMPS(8, const_cast<char **>(args), MPI_COMM_WORLD);
@@ -74,6 +75,9 @@ double suspension_step(double n, const std::string &style, double dt, int steps,
     cmd(buf);
     per_step =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / steps;
+    // a cost is only one where the solves converged
+    if (unconverged)
+      *unconverged = *static_cast<double *>(lmp->force->pair->extract("stable_unconverged", dim));
   }
   delete lmp;
   return per_step;
@@ -131,20 +135,21 @@ int main(int argc, char **argv)
     }
 
   std::printf("# cost: 1000-sphere suspension, wall seconds per step\n");
-  std::printf("n,mode,dt_over_tau_min,seconds_per_step,ratio_to_plain\n");
+  std::printf("n,mode,dt_over_tau_min,seconds_per_step,ratio_to_plain,unconverged_solves\n");
   // stable: stable_pairs stiff (the default); stable_all: stable_pairs all
   for (double n : {0.5, 1.0, 1.5}) {
     double tau = 0.0;
     suspension_step(n, "", 1e-3, 0, &tau);
     const int steps = cost_only ? cost_steps : (quick ? 20 : 100);
     const double plain = suspension_step(n, "", 0.5 * tau, steps, nullptr);
-    std::printf("%.1f,plain,0.5,%.3e,1\n", n, plain);
+    std::printf("%.1f,plain,0.5,%.3e,1,0\n", n, plain);
     for (double ratio : {0.5, 10.0, 100.0}) {
       for (const char *mode : {"stable", "stable_all"}) {
         const std::string style = mode == std::string("stable") ? "stable yes"
                                                                  : "stable yes stable_pairs all";
-        const double t = suspension_step(n, style, ratio * tau, steps, nullptr);
-        std::printf("%.1f,%s,%g,%.3e,%.2f\n", n, mode, ratio, t, t / plain);
+        double unconverged = 0.0;
+        const double t = suspension_step(n, style, ratio * tau, steps, nullptr, &unconverged);
+        std::printf("%.1f,%s,%g,%.3e,%.2f,%.0f\n", n, mode, ratio, t, t / plain, unconverged);
         std::fflush(stdout);
       }
     }

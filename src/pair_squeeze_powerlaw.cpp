@@ -65,10 +65,10 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     stable_tol(1e-10), stable_iter(50), stable_all(false), vreg_auto_any(false), shares_build(-1),
     integrate_groups(0), move_groups(0), stat_solves(0), stat_newton(0), stat_cg(0),
     stat_unconverged(0), stat_guard(0), stat_passes(0), stat_newton_max(0), warned_unconverged(0),
-    stat_residual_max(0.0), stat_pairs(0.0), stat_coupled(0.0), comm_ptr(nullptr), comm_width(0),
-    check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
-    outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0),
-    outside_warned(false), announce(true)
+    stat_residual_max(0.0), stat_pairs(0.0), stat_coupled(0.0), unconverged_run(0.0),
+    comm_ptr(nullptr), comm_width(0), check_every(1000), diagnose_next(true), dt_warned(false),
+    tau_min(INFINITY), tau_reported(0.0), outside_run(0.0), outside_all(0.0),
+    outside_cmin(INFINITY), outside_cmax(0.0), outside_warned(false), announce(true)
 {
   nextra = 2;    // compute pair: tau_min, dt / tau_min
   pvector = new double[nextra];
@@ -702,6 +702,7 @@ void PairSqueezePowerlaw::record_solve(const squeeze::ImplicitStats &st)
   stat_coupled += st.coupled_pairs;
   if (!st.converged || st.guard_violations) {
     ++stat_unconverged;
+    unconverged_run += 1.0;
     if (comm->me == 0 && warned_unconverged < 10)
       error->warning(
           FLERR,
@@ -1279,6 +1280,7 @@ void PairSqueezePowerlaw::init_style()
   // a new run: report the stiffness at its set-up, warn again if needed
   diagnose_next = true;
   outside_run = 0.0;
+  unconverged_run = 0.0;
   outside_warned = false;
   dt_warned = false;
   tau_reported = 0.0;
@@ -1468,6 +1470,8 @@ void *PairSqueezePowerlaw::extract(const char *str, int &dim)
   if (strcmp(str, "n") == 0) return (void *) nflow;
   dim = 0;
   if (strcmp(str, "tau_min") == 0) return (void *) &tau_min;
+  // stable mode: the solves of this run that did not converge
+  if (strcmp(str, "stable_unconverged") == 0) return (void *) &unconverged_run;
   // paper forms: pair evaluations outside the file's c range, this run and in all
   if (strcmp(str, "outside_run") == 0) return (void *) &outside_run;
   if (strcmp(str, "outside_all") == 0) return (void *) &outside_all;

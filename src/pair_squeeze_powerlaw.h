@@ -115,6 +115,8 @@ class PairSqueezePowerlaw : public Pair {
   long stat_solves, stat_newton, stat_cg, stat_unconverged, stat_guard, stat_passes;
   int stat_newton_max, warned_unconverged;
   double stat_residual_max, stat_pairs, stat_coupled;
+  // the solves of this run that did not converge: extract("stable_unconverged")
+  double unconverged_run;
   double mass_of(int i) const;    // per-atom or per-type mass
 
   // vreg auto in packings: per atom (owned and ghost) the number z of its vreg-auto pairs that

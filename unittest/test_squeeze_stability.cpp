@@ -254,8 +254,10 @@ TEST(FreeApproach, ShearThinningChattersWithoutRegularisation)
 
 namespace {
 // kinetic energy after each of `steps` steps of a dense random suspension with lubrication only
+// (and the stable mode's solves that did not converge, in *unconverged)
 std::vector<double> suspension_energy(const std::string &style_args, double dt, int steps, bool &failed,
-                                      const std::string &coeff_args = "", double *tau_min = nullptr)
+                                      const std::string &coeff_args = "", double *tau_min = nullptr,
+                                      double *unconverged = nullptr)
 {
   const char *args[] = {"suspension", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
   auto *lmp = new LAMMPS_NS::LAMMPS(8, const_cast<char **>(args), MPI_COMM_WORLD);
@@ -293,6 +295,10 @@ std::vector<double> suspension_energy(const std::string &style_args, double dt, 
       ke.push_back(e);
       if (!std::isfinite(e)) throw std::runtime_error("kinetic energy is not finite");
     }
+    if (unconverged) {    // since the set-up of the first run (runs with pre no continue it)
+      int dim = 0;
+      *unconverged = *static_cast<double *>(lmp->force->pair->extract("stable_unconverged", dim));
+    }
   } catch (std::exception &) {
     failed = true;
   }
@@ -304,9 +310,14 @@ std::vector<double> suspension_energy(const std::string &style_args, double dt, 
 TEST(Suspension, LargeTimeStepStableModeNeverAddsEnergy)
 {
   // dt = 0.05 is many times the smallest relaxation time here (see the diagnostic test)
+  // n = 0.5 with vreg auto, which the stable mode does not apply: as the pairs stop, their
+  // damping A |V|^(n-1) would grow without bound but for the stable mode's own low-speed law
+  // (STOP_RATIO); every solve converges
   bool failed = false;
-  const auto ke = suspension_energy("stable yes", 0.05, 100, failed);
+  double unconverged = -1.0;
+  const auto ke = suspension_energy("stable yes", 0.05, 100, failed, "", nullptr, &unconverged);
   ASSERT_FALSE(failed);
+  EXPECT_EQ(unconverged, 0.0);
   // (the spheres come to rest; there the coupled solve's tolerance leaves 1e-15 of the start)
   for (std::size_t k = 1; k < ke.size(); ++k)
     EXPECT_LE(ke[k], ke[k - 1] * (1 + 1e-12) + 1e-12 * ke[0]) << "step " << k;
@@ -504,6 +515,36 @@ TEST(Diagnostic, KokkosStyleReportsTheSameTauMin)
   const double cpu = tau_of(false), kk = tau_of(true);
   EXPECT_TRUE(std::isfinite(cpu));
   EXPECT_NEAR(kk, cpu, 1e-14 * cpu);
+}
+
+TEST(Diagnostic, StableModeReportsItsLowSpeedLaw)
+{
+  // two spheres closing at 1e-12 (n = 0.5, vreg 0): the power law's tau = m_eff V^(1/2) / (n A)
+  // is 7.7e-8, far below dt / 1e4; the stable mode takes the law linear at 1e4 m_eff / dt
+  // there, and reports tau = dt / 1e4, on the CPU and kk styles alike; the plain mode the power
+  // law's
+  for (bool kokkos : styles_to_test()) {
+    auto tau_of = [&](const char *style) {
+      auto *lmp = squeeze_test::quiet_lammps("diag", kokkos);
+      for (const char *line :
+           {"units lj", "atom_style sphere", "comm_modify vel yes",
+            "region box block -5 5 -5 5 -5 5", "create_box 1 box",
+            "create_atoms 1 single 0 0 0 units box", "create_atoms 1 single 2.1 0 0 units box",
+            "set type 1 diameter 2.0", "set type 1 mass 1.0", "set atom 1 vx 1e-12",
+            "fix step all nve", "timestep 0.1"})
+        lmp->input->one(line);
+      lmp->input->one((std::string("pair_style squeeze/powerlaw ") + style).c_str());
+      lmp->input->one("pair_coeff * * 1.0 0.5 0.5 vreg 0");
+      lmp->input->one("run 0 post no");
+      int dim = 0;
+      const double tau = *static_cast<double *>(lmp->force->pair->extract("tau_min", dim));
+      delete lmp;
+      return tau;
+    };
+    const double stable = tau_of("stable yes"), plain = tau_of("");
+    EXPECT_NEAR(stable, 0.1 / 1e4, 1e-12 * stable) << (kokkos ? "kk" : "cpu");
+    EXPECT_LT(plain, 0.01 * stable) << (kokkos ? "kk" : "cpu");    // the premise
+  }
 }
 
 /* ----------------------------------------------------------------------
