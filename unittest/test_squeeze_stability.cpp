@@ -254,13 +254,12 @@ TEST(FreeApproach, ShearThinningChattersWithoutRegularisation)
 
 namespace {
 // kinetic energy after each of `steps` steps of a dense random suspension with lubrication only
-// (and the stable mode's solves that did not converge, in *unconverged)
+// (and the stable mode's solves that did not converge, in *unconverged; kokkos: the kk styles)
 std::vector<double> suspension_energy(const std::string &style_args, double dt, int steps, bool &failed,
                                       const std::string &coeff_args = "", double *tau_min = nullptr,
-                                      double *unconverged = nullptr)
+                                      double *unconverged = nullptr, bool kokkos = false)
 {
-  const char *args[] = {"suspension", "-log", "none", "-echo", "none", "-screen", "none", "-nocite"};
-  auto *lmp = new LAMMPS_NS::LAMMPS(8, const_cast<char **>(args), MPI_COMM_WORLD);
+  auto *lmp = squeeze_test::quiet_lammps("suspension", kokkos);
   auto cmd = [&](const std::string &line) { lmp->input->one(line.c_str()); };
   std::vector<double> ke;
   failed = false;
@@ -312,16 +311,20 @@ TEST(Suspension, LargeTimeStepStableModeNeverAddsEnergy)
   // dt = 0.05 is many times the smallest relaxation time here (see the diagnostic test)
   // n = 0.5 with vreg auto, which the stable mode does not apply: as the pairs stop, their
   // damping A |V|^(n-1) would grow without bound but for the stable mode's own low-speed law
-  // (STOP_RATIO); every solve converges
+  // (STOP_RATIO); every solve converges (35 of 101 did not without it), CPU and kk
   bool failed = false;
-  double unconverged = -1.0;
-  const auto ke = suspension_energy("stable yes", 0.05, 100, failed, "", nullptr, &unconverged);
-  ASSERT_FALSE(failed);
-  EXPECT_EQ(unconverged, 0.0);
-  // (the spheres come to rest; there the coupled solve's tolerance leaves 1e-15 of the start)
-  for (std::size_t k = 1; k < ke.size(); ++k)
-    EXPECT_LE(ke[k], ke[k - 1] * (1 + 1e-12) + 1e-12 * ke[0]) << "step " << k;
-  EXPECT_LT(ke.back(), 0.5 * ke.front());
+  std::vector<bool> kokkos = {false};
+  if (LAMMPS_NS::Info::has_package("KOKKOS")) kokkos.push_back(true);
+  for (bool kk : kokkos) {
+    double unconverged = -1.0;
+    const auto ke = suspension_energy("stable yes", 0.05, 100, failed, "", nullptr, &unconverged, kk);
+    ASSERT_FALSE(failed) << (kk ? "kk" : "cpu");
+    EXPECT_EQ(unconverged, 0.0) << (kk ? "kk" : "cpu");
+    // (the spheres come to rest; there the coupled solve's tolerance leaves 1e-15 of the start)
+    for (std::size_t k = 1; k < ke.size(); ++k)
+      EXPECT_LE(ke[k], ke[k - 1] * (1 + 1e-12) + 1e-12 * ke[0]) << (kk ? "kk" : "cpu") << " step " << k;
+    EXPECT_LT(ke.back(), 0.5 * ke.front()) << (kk ? "kk" : "cpu");
+  }
   // the premise: this time step is beyond the explicit scheme's stability limit 2 tau_min of
   // the unregularised force (vreg 0) at the start. (Whether the plain mode then gains energy
   // depends on how the pairs drift apart: it did with the neighbour lists of 2021's default
