@@ -175,12 +175,12 @@ SQUEEZE_FUNCTION double implicit_reduced_mass(double mi, double mj, bool held_i,
 
 // Stable mode: the coupled step's pair at its frozen geometry, for both pair styles; del = x_i -
 // x_j at centre distance r, vstar_i/j the atoms' velocities that the other forces alone give.
-// The caller sets i, j and to_j, which depend on its neighbour list. No cap of vreg auto: the
-// implicit step's own low-speed law for n < 1 (STOP_RATIO) binds only at speeds 1e4 times
-// stiffer than the step, where vreg auto's would bias the force by O(dt); an explicit vreg is
-// kept where it is larger. q is reset and filled where it lies (in the pair array: a pair built on the stack
-// and copied there costs a stalled load per 16 bytes, the copy reading what the 8-byte stores of
-// its fields have not yet written back).
+// The caller sets i, j and to_j, which depend on its neighbour list. No cap of vreg auto, which
+// depends on dt and would bias the force by O(dt): for n < 1 the implicit step's own low-speed
+// law (STOP_RATIO, implicit_pair_settings) binds only where a pair would relax in dt / 1e4; an
+// explicit vreg is kept where it is larger. q is reset and filled where it lies (in the pair
+// array: a pair built on the stack and copied there costs a stalled load per 16 bytes, the copy
+// reading what the 8-byte stores of its fields have not yet written back).
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION void implicit_pair(ImplicitPair &q, const PairParams &p, const double *del,
                                     double r, double radi, double radj, const double *vstar_i,

@@ -253,6 +253,16 @@ TEST(FreeApproach, ShearThinningChattersWithoutRegularisation)
 }
 
 namespace {
+// the CPU style, and squeeze/powerlaw/kk where LAMMPS has KOKKOS
+std::vector<bool> styles_to_test()
+{
+  std::vector<bool> kokkos = {false};
+  if (LAMMPS_NS::Info::has_package("KOKKOS")) kokkos.push_back(true);
+  return kokkos;
+}
+}    // namespace
+
+namespace {
 // kinetic energy after each of `steps` steps of a dense random suspension with lubrication only
 // (and the stable mode's solves that did not converge, in *unconverged; kokkos: the kk styles)
 std::vector<double> suspension_energy(const std::string &style_args, double dt, int steps, bool &failed,
@@ -313,9 +323,7 @@ TEST(Suspension, LargeTimeStepStableModeNeverAddsEnergy)
   // damping A |V|^(n-1) would grow without bound but for the stable mode's own low-speed law
   // (STOP_RATIO); every solve converges (35 of 101 did not without it), CPU and kk
   bool failed = false;
-  std::vector<bool> kokkos = {false};
-  if (LAMMPS_NS::Info::has_package("KOKKOS")) kokkos.push_back(true);
-  for (bool kk : kokkos) {
+  for (bool kk : styles_to_test()) {
     double unconverged = -1.0;
     const auto ke = suspension_energy("stable yes", 0.05, 100, failed, "", nullptr, &unconverged, kk);
     ASSERT_FALSE(failed) << (kk ? "kk" : "cpu");
@@ -334,16 +342,6 @@ TEST(Suspension, LargeTimeStepStableModeNeverAddsEnergy)
   ASSERT_FALSE(failed);
   EXPECT_GT(0.05 / tau_min, 2.0) << "tau_min = " << tau_min;
 }
-
-namespace {
-// the CPU style, and squeeze/powerlaw/kk where LAMMPS has KOKKOS
-std::vector<bool> styles_to_test()
-{
-  std::vector<bool> kokkos = {false};
-  if (LAMMPS_NS::Info::has_package("KOKKOS")) kokkos.push_back(true);
-  return kokkos;
-}
-}    // namespace
 
 /* ----------------------------------------------------------------------
    vreg auto in a packing (issue 9, item 6): an fcc crystal of spheres (12 partners each inside
