@@ -392,6 +392,7 @@ const std::vector<int> &PairSqueezePowerlaw::comm_subset(const int *list_, int f
 
 void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
 {
+  if (comm->nprocs == 1) return exchange_with_images(data, width, forward);
   comm_ptr = data;
   comm_width = width;
   if (forward)
@@ -399,6 +400,72 @@ void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
   else
     squeeze_compat::reverse_comm(comm, this);
   comm_ptr = nullptr;
+}
+
+// One rank: a ghost's value is its owned atom's (forward), and a ghost's sum is added to that
+// atom's (reverse; LAMMPS adds an image of an image through the image between, the same sum).
+// A stable step on 1000 periodic spheres (bench/in.stable-cost) takes 2% less time at n = 1 and
+// 0.5 or 10 tau_min, where CG exchanges 2 arrays per iteration.
+void PairSqueezePowerlaw::exchange_with_images(double *data, int width, bool forward)
+{
+  const int nlocal = atom->nlocal, nghost = atom->nghost;
+  if (image_build != neighbor->ncalls || static_cast<int>(image_owner.size()) != nghost) {
+    // each atom's own index, sent through the swaps unrestricted: an image of an image receives
+    // the index its source received
+    std::vector<double> index(nlocal + nghost);
+    for (int i = 0; i < nlocal; i++) index[i] = i;
+    const double *const mask = comm_mask;
+    comm_mask = nullptr;
+    comm_ptr = index.data();
+    comm_width = 1;
+    squeeze_compat::forward_comm(comm, this);
+    comm_ptr = nullptr;
+    comm_mask = mask;
+    image_owner.resize(nghost);
+    for (int g = 0; g < nghost; g++) image_owner[g] = static_cast<int>(index[nlocal + g]);
+    image_build = neighbor->ncalls;
+  }
+  // restricted: the flagged ghosts, listed at the first exchange under these flags
+  const int *ghosts = nullptr;
+  int count = nghost;
+  if (comm_mask) {
+    const std::vector<int> &flagged = comm_subset(nullptr, nlocal, nghost);
+    ghosts = flagged.data();
+    count = static_cast<int>(flagged.size());
+  }
+  const int *const owner = image_owner.data() - nlocal;
+  if (width == 3) {
+    // the solver's vectors: unrolled
+    if (forward)
+      for (int h = 0; h < count; h++) {
+        const int a = ghosts ? ghosts[h] : nlocal + h;
+        const double *const from = data + 3 * static_cast<bigint>(owner[a]);
+        double *const to = data + 3 * static_cast<bigint>(a);
+        to[0] = from[0];
+        to[1] = from[1];
+        to[2] = from[2];
+      }
+    else
+      for (int h = 0; h < count; h++) {
+        const int a = ghosts ? ghosts[h] : nlocal + h;
+        const double *const from = data + 3 * static_cast<bigint>(a);
+        double *const to = data + 3 * static_cast<bigint>(owner[a]);
+        to[0] += from[0];
+        to[1] += from[1];
+        to[2] += from[2];
+      }
+    return;
+  }
+  const int w = width;
+  for (int h = 0; h < count; h++) {
+    const int a = ghosts ? ghosts[h] : nlocal + h;
+    double *const image = data + w * static_cast<bigint>(a);
+    double *const owned = data + w * static_cast<bigint>(owner[a]);
+    if (forward)
+      for (int c = 0; c < w; c++) image[c] = owned[c];
+    else
+      for (int c = 0; c < w; c++) owned[c] += image[c];
+  }
 }
 
 // The solve exchanges one array per CG iteration twice, most often 3 wide: that width unrolled,

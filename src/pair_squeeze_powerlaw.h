@@ -145,6 +145,12 @@ class PairSqueezePowerlaw : public Pair {
   };
   std::vector<CommSubset> comm_subsets;
   const std::vector<int> &comm_subset(const int *list_, int first, int n);
+  // On one rank every ghost is a periodic image of an owned atom: the exchanges are copies from
+  // (forward) and sums into (reverse) that atom, without the swaps' packing and messages.
+  // image_owner[g - nlocal]: the owned atom of ghost g, found by one exchange per neighbour build
+  std::vector<int> image_owner;
+  bigint image_build = -1;    // neighbor->ncalls when image_owner was found
+  void exchange_with_images(double *data, int width, bool forward);
 
   // stiffness diagnostic: smallest pair relaxation time tau = m_eff / (dF/dV), at set-up and
   // every check_every steps (0: set-up only); pvector = {tau_min, dt / tau_min}
