@@ -130,6 +130,31 @@ print("pair-space (dual) form, Jacobi: CG iterations %d" % pcg(S, lambda r: r / 
 ev = np.linalg.eigvalsh((sp.diags(dS ** -0.5) @ S @ sp.diags(dS ** -0.5)).toarray())
 print("  condition number %.3g" % (ev[-1] / ev[0]))
 
+# mixed: the stiff pairs (k dt / m > theta) in the pair space, the rest block-Jacobi; the inner
+# Schur complement solved exactly, to see the best this split can do, and its conditioning
+for theta in (10, 100):
+    stiff = stiffness > theta
+    if not stiff.any():
+        continue
+    As, Ks = Apairs[stiff], k_w[stiff]
+    Hsoft = (sp.diags(np.repeat(mdt, 3)) + Apairs[~stiff].T @ sp.diags(k_w[~stiff]) @
+             Apairs[~stiff]).tocsr()
+    Dsoft = sp.block_diag([np.linalg.inv(Hsoft[3 * a : 3 * a + 3, 3 * a : 3 * a + 3].toarray())
+                           for a in range(nlocal)], format="csr")
+    Schur = (sp.diags(1.0 / Ks) + As @ Dsoft @ As.T).tocsc()
+    Schur_lu = spl.splu(Schur)
+
+    def mixed(r, Dsoft=Dsoft, As=As, Schur_lu=Schur_lu):
+        y = Dsoft @ r
+        return y - Dsoft @ (As.T @ Schur_lu.solve(As @ y))
+
+    dSchur = Schur.diagonal()
+    ev = np.linalg.eigvalsh((sp.diags(dSchur ** -0.5) @ Schur @ sp.diags(dSchur ** -0.5)).toarray())
+    print("mixed, %d pairs with k dt / m > %g in the pair space, exact inner solve: CG iterations "
+          "%d; the inner matrix's condition number (Jacobi) %.3g" % (stiff.sum(), theta,
+                                                                     pcg(H, mixed, n),
+                                                                     ev[-1] / ev[0]))
+
 lu = spl.splu(H.tocsc(), permc_spec="MMD_AT_PLUS_A", options=dict(SymmetricMode=True))
 L = lu.L.tocsc()
 counts = np.diff(L.indptr).astype(float)
