@@ -393,6 +393,11 @@ const std::vector<int> &PairSqueezePowerlaw::comm_subset(const int *list_, int f
 void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
 {
   if (comm->nprocs == 1) return exchange_with_images(data, width, forward);
+  exchange_through_swaps(data, width, forward);
+}
+
+void PairSqueezePowerlaw::exchange_through_swaps(double *data, int width, bool forward)
+{
   comm_ptr = data;
   comm_width = width;
   if (forward)
@@ -401,6 +406,27 @@ void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
     squeeze_compat::reverse_comm(comm, this);
   comm_ptr = nullptr;
 }
+
+namespace {
+// forward: each listed ghost's value is its atom's; reverse: it is added to its atom's.
+// ghosts: the listed ghosts (nullptr: nlocal .. nlocal + count); owner[a]: ghost a's atom. W > 0:
+// the width at compile time (the solver's vectors, 3 wide, unrolled)
+template <int W>
+void copy_images(double *data, int width, bool forward, const int *owner, const int *ghosts,
+                 int count, int nlocal)
+{
+  const int w = W > 0 ? W : width;
+  for (int h = 0; h < count; h++) {
+    const int a = ghosts ? ghosts[h] : nlocal + h;
+    double *const image = data + w * static_cast<bigint>(a);
+    double *const owned = data + w * static_cast<bigint>(owner[a]);
+    if (forward)
+      for (int c = 0; c < w; c++) image[c] = owned[c];
+    else
+      for (int c = 0; c < w; c++) owned[c] += image[c];
+  }
+}
+}    // namespace
 
 // One rank: a ghost's value is its owned atom's (forward), and a ghost's sum is added to that
 // atom's (reverse; LAMMPS adds an image of an image through the image between, the same sum).
@@ -416,10 +442,7 @@ void PairSqueezePowerlaw::exchange_with_images(double *data, int width, bool for
     for (int i = 0; i < nlocal; i++) index[i] = i;
     const double *const mask = comm_mask;
     comm_mask = nullptr;
-    comm_ptr = index.data();
-    comm_width = 1;
-    squeeze_compat::forward_comm(comm, this);
-    comm_ptr = nullptr;
+    exchange_through_swaps(index.data(), 1, true);
     comm_mask = mask;
     image_owner.resize(nghost);
     for (int g = 0; g < nghost; g++) image_owner[g] = static_cast<int>(index[nlocal + g]);
@@ -434,38 +457,10 @@ void PairSqueezePowerlaw::exchange_with_images(double *data, int width, bool for
     count = static_cast<int>(flagged.size());
   }
   const int *const owner = image_owner.data() - nlocal;
-  if (width == 3) {
-    // the solver's vectors: unrolled
-    if (forward)
-      for (int h = 0; h < count; h++) {
-        const int a = ghosts ? ghosts[h] : nlocal + h;
-        const double *const from = data + 3 * static_cast<bigint>(owner[a]);
-        double *const to = data + 3 * static_cast<bigint>(a);
-        to[0] = from[0];
-        to[1] = from[1];
-        to[2] = from[2];
-      }
-    else
-      for (int h = 0; h < count; h++) {
-        const int a = ghosts ? ghosts[h] : nlocal + h;
-        const double *const from = data + 3 * static_cast<bigint>(a);
-        double *const to = data + 3 * static_cast<bigint>(owner[a]);
-        to[0] += from[0];
-        to[1] += from[1];
-        to[2] += from[2];
-      }
-    return;
-  }
-  const int w = width;
-  for (int h = 0; h < count; h++) {
-    const int a = ghosts ? ghosts[h] : nlocal + h;
-    double *const image = data + w * static_cast<bigint>(a);
-    double *const owned = data + w * static_cast<bigint>(owner[a]);
-    if (forward)
-      for (int c = 0; c < w; c++) image[c] = owned[c];
-    else
-      for (int c = 0; c < w; c++) owned[c] += image[c];
-  }
+  if (width == 3)
+    copy_images<3>(data, width, forward, owner, ghosts, count, nlocal);
+  else
+    copy_images<0>(data, width, forward, owner, ghosts, count, nlocal);
 }
 
 // The solve exchanges one array per CG iteration twice, most often 3 wide: that width unrolled,

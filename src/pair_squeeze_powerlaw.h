@@ -151,6 +151,7 @@ class PairSqueezePowerlaw : public Pair {
   std::vector<int> image_owner;
   bigint image_build = -1;    // neighbor->ncalls when image_owner was found
   void exchange_with_images(double *data, int width, bool forward);
+  void exchange_through_swaps(double *data, int width, bool forward);    // any number of ranks
 
   // stiffness diagnostic: smallest pair relaxation time tau = m_eff / (dF/dV), at set-up and
   // every check_every steps (0: set-up only); pvector = {tau_min, dt / tau_min}

@@ -260,9 +260,7 @@ std::vector<bool> styles_to_test()
   if (LAMMPS_NS::Info::has_package("KOKKOS")) kokkos.push_back(true);
   return kokkos;
 }
-}    // namespace
 
-namespace {
 // kinetic energy after each of `steps` steps of a dense random suspension with lubrication only
 // (and the stable mode's solves that did not converge, in *unconverged; kokkos: the kk styles)
 std::vector<double> suspension_energy(const std::string &style_args, double dt, int steps, bool &failed,
