@@ -1,0 +1,477 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   squeeze-powerlaw: the stable mode's coupled solve: Newton's method with guard rounds, the
+   block-Jacobi preconditioned conjugate gradients for its systems, and the line search.
+   SPDX-License-Identifier: GPL-2.0-or-later
+
+   Included by squeeze_implicit.h (the definitions of ImplicitSolver's Newton members).
+------------------------------------------------------------------------- */
+
+#ifndef SQUEEZE_IMPLICIT_NEWTON_H
+#define SQUEEZE_IMPLICIT_NEWTON_H
+
+namespace squeeze {
+
+// one atom's block B (xx yy zz xy xz yz) plus its masses w, replaced by its inverse
+SQUEEZE_FUNCTION void invert_block(double *B, const double *w)
+{
+  // full symmetric matrix, held rows/columns replaced by the identity
+  double M[3][3] = {{B[0], B[3], B[4]}, {B[3], B[1], B[5]}, {B[4], B[5], B[2]}};
+  for (int a = 0; a < 3; a++) {
+    if (w[a] == 0.0) {
+      for (int b2 = 0; b2 < 3; b2++) M[a][b2] = M[b2][a] = 0.0;
+      M[a][a] = 1.0;
+    } else {
+      M[a][a] += w[a];
+    }
+  }
+  // inverse of the SPD 3x3 by cofactors
+  const double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
+  const double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
+  const double c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
+  const double det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
+  const double inv = 1.0 / det;
+  B[0] = c00 * inv;
+  B[1] = (M[0][0] * M[2][2] - M[0][2] * M[2][0]) * inv;
+  B[2] = (M[0][0] * M[1][1] - M[0][1] * M[1][0]) * inv;
+  B[3] = c01 * inv;                                        // (1,0) = (0,1)
+  B[4] = c02 * inv;                                        // (2,0)
+  B[5] = (M[0][2] * M[1][0] - M[0][0] * M[1][2]) * inv;    // (2,1)
+  if (!(det > 0.0) || !std::isfinite(inv)) {
+    // degenerate (should not happen: the mass term is positive): plain Jacobi
+    B[3] = B[4] = B[5] = 0.0;
+    for (int a = 0; a < 3; a++) B[a] = 1.0 / M[a][a];
+  }
+}
+
+// the Newton iterations with guard rounds over the coupled pairs
+template <class Exec, class Comm>
+void ImplicitSolver<Exec, Comm>::solve_coupled(double *u, const ImplicitSettings &set,
+                                               ImplicitStats &st)
+{
+  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+  // g, the CG vectors and the blocks are read only where a pass over the solve's atoms wrote
+  // them (their ghosts: by the exchanges); p is zero outside them, since u moves along it
+  Exec::fit(g, n3);
+  Exec::assign(p, n3, 0.0);
+  Exec::fit(pair_value, static_cast<std::size_t>(npairs));    // set by a line's first point
+  find_coupled_atoms(u);
+  // no pair coupled on any rank: every atom's u is -X dt / m, which solves Phi exactly
+  if (pair_counts[1] == 0.0) {
+    st.residual = 0.0;
+    st.converged = true;
+    st.guard_violations = 0;
+    return;
+  }
+  // from here every exchange serves the coupled pairs' atoms alone: where they are a list,
+  // only theirs travel (every other ghost's values are never read; p is zero there)
+  if (!all_atoms) comm.restrict_to(Exec::data(atom_coupled));
+  newton_rounds(u, set, st);
+  comm.restrict_to(nullptr);
+}
+
+// Newton's iterations and the guard rounds from u
+template <class Exec, class Comm>
+void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitSettings &set,
+                                               ImplicitStats &st)
+{
+  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+  const int *A = Exec::data(active);
+  // One pass for three things. The guess or zero (v = v*) for the coupled atoms, whichever has
+  // the lower Phi. The speed scale of the scene: RMS over the pairs of the approach speeds that
+  // v* and u give. Whether Phi is quadratic (every coupled damper linear, n = 1; the guard is
+  // piecewise quadratic): the Newton system is Phi's own, and one CG solve to the tolerance
+  // ends the solve, where inexact Newton steps (CG to sqrt of the residual) would each pay a
+  // gradient and a line search more.
+  bool quadratic = false;
+  {
+    ++passes;
+    const ImplicitPair *P = pairs;
+    const double *m = mdt, *X = Exec::data(gext);
+    // Phi(guess), Phi(0), speeds^2 with the guess and with zero, speeds, nonlinear dampers
+    Sums<6> sp;
+    Sums<1> sd;
+    exec.sum(
+        nactive,
+        SQUEEZE_LAMBDA(const int t, Sums<6> &acc) {
+          const ImplicitPair &qq = P[A[t]];
+          const double V = qq.vstar + pair_approach(qq, u), V0 = qq.vstar;
+          const double F = damper_force(qq.law, V), F0 = damper_force(qq.law, V0);
+          acc.v[0] +=
+              qq.weight() * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
+          acc.v[1] +=
+              qq.weight() * (damper_potential_from_force(qq.law, V0, F0) + guard_potential(qq, V0));
+          acc.v[2] += qq.weight() * (qq.vstar * qq.vstar + V * V);
+          acc.v[3] += qq.weight() * (qq.vstar * qq.vstar + V0 * V0);
+          acc.v[4] += 2.0 * qq.weight();
+          if (qq.law.n != 1.0) acc.v[5] += 1.0;
+        },
+        sp);
+    dofs_sum(
+        SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
+          if (m[k] != 0.0) acc.v[0] += (0.5 * m[k] * u[k] + X[k]) * u[k];
+        },
+        sd);
+    sp.v[0] += sd.v[0];
+    comm.sum(sp.v, 6);
+    const bool zero = sp.v[1] < sp.v[0];
+    if (zero)
+      atoms_for_each(
+          true, SQUEEZE_LAMBDA(const int a) {
+            for (int c = 0; c < 3; c++) u[3 * a + c] = 0.0;
+          });
+    const double speeds2 = zero ? sp.v[3] : sp.v[2];
+    speed_floor = sp.v[4] > 0.0 ? 1e-3 * std::sqrt(speeds2 / sp.v[4]) : 0.0;
+    last_residual = 1.0;
+    quadratic = sp.v[5] == 0.0;
+  }
+  for (int round = 0; round <= set.max_guard; ++round) {
+    st.guard_rounds = round;
+    bool done = false;
+    for (int it = 0; it < set.max_newton; ++it) {
+      st.residual = gradient(u);
+      last_residual = st.residual;
+      if (st.residual <= set.tol) {
+        done = true;
+        break;
+      }
+      ++st.newton;
+      // CG to the Newton step's own accuracy (sqrt of the residual: superlinear convergence),
+      // never below what the tolerance needs (half of it, relative to the residual now)
+      const double needed = 0.5 * set.tol / st.residual;
+      const double eta =
+          std::fmin(0.1, quadratic ? needed : std::fmax(needed, std::sqrt(st.residual)));
+      st.cg += newton_direction(eta, set.max_cg);
+      double *pd = Exec::data(p);
+      comm.forward(pd, 3);
+      const double alpha = line_search(u);
+      exec.for_each(
+          static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] += alpha * pd[k]; });
+    }
+    if (!done) st.residual = gradient(u);
+    st.converged = st.residual <= set.tol;
+    // gap guard: raise the multipliers of the pairs that close too far; done when none does
+    ImplicitPair *P = pairs;
+    Sums<1> viol;
+    exec.sum(
+        nactive,
+        SQUEEZE_LAMBDA(const int t, Sums<1> &acc) {
+          const ImplicitPair &q = P[A[t]];
+          if (q.v_max < INFINITY && q.speed > q.v_accept) acc.v[0] += 1.0;
+        },
+        viol);
+    comm.sum(viol.v, 1);
+    st.guard_violations = static_cast<int>(viol.v[0]);
+    if (st.guard_violations == 0 || round == set.max_guard) break;
+    exec.for_each(
+        nactive, SQUEEZE_LAMBDA(const int t) {
+          ImplicitPair &q = P[A[t]];
+          if (q.v_max < INFINITY) q.lambda = guard_force(q, q.speed);
+        });
+  }
+}
+
+// gradient of Phi at u into g (owned), pair speeds, forces and Newton slopes; the relative
+// residual |g| / (|m u / dt| + |sum of pair forces|) over the free degrees of freedom
+template <class Exec, class Comm> double ImplicitSolver<Exec, Comm>::gradient(const double *u)
+{
+  ++passes;
+  double *G = Exec::data(g);
+  ImplicitPair *P = pairs;
+  // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
+  // near zero flip its sign from one iterate to the next (sqrt-like), or get trapped there.
+  // Far from the solution (relative residual above 1e-2), and for a pair whose speed changed
+  // sign since the last iterate, the Newton matrix takes the secant slope F / V instead,
+  // which is larger than dF/dV for n < 1 and never reverses a pair's speed in the model (a
+  // Picard step); otherwise dF/dV (quadratic convergence). Both with a floor on the speed,
+  // 1e-3 of the RMS approach speed of all pairs times the residual.
+  const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
+  const bool far = last_residual > 1e-1;
+  const int *A = Exec::data(active);
+  double *H = Exec::data(hot), *T = Exec::data(pair_vec);
+  exec.for_each(
+      nactive, SQUEEZE_LAMBDA(const int t) {
+        ImplicitPair &q = P[A[t]];
+        const double V = q.vstar + pair_approach(q, u);
+        q.speed = V;
+        q.force = damper_force(q.law, V) + guard_force(q, V);
+        const double Vm = std::fabs(V) < floor_now ? floor_now : std::fabs(V);
+        double slope;
+        if (q.law.n < 1.0) {
+          // the secant also for a pair whose speed changed sign since the last iterate
+          const bool secant = far || !(V * q.last_speed > 0.0);
+          slope = secant ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
+        } else {
+          slope = damper_slope(q.law, V);
+        }
+        q.last_speed = V;
+        if (!(slope <= q.k_cap())) slope = q.k_cap();
+        if (q.v_max < INFINITY && q.lambda + q.rho() * (V - q.v_max) > 0.0) slope += q.rho();
+        H[4 * t + 3] = slope;
+        for (int c = 0; c < 3; c++) T[3 * t + c] = q.force * q.e[c];
+      });
+  // -sum of the pair forces on each atom (+e on i, -e on j)
+  const int *F = Exec::data(first), *I = Exec::data(incidence);
+  atoms_for_each(
+      true, SQUEEZE_LAMBDA(const int a) {
+        double sum[3] = {0.0, 0.0, 0.0};
+        for (int x = F[a]; x < F[a + 1]; x++) {
+          const double *fe = T + 3 * (I[x] >> 1);
+          if (I[x] & 1)
+            for (int c = 0; c < 3; c++) sum[c] += fe[c];
+          else
+            for (int c = 0; c < 3; c++) sum[c] -= fe[c];
+        }
+        for (int c = 0; c < 3; c++) G[3 * a + c] = sum[c];
+      });
+  comm.reverse(G, 3);
+  const double *m = mdt, *X = Exec::data(gext);
+  Sums<3> norms;    // |g|^2, |m u / dt|^2, |pair forces|^2
+  dofs_sum(
+      SQUEEZE_LAMBDA(const int k, Sums<3> &acc) {
+        if (m[k] == 0.0) {
+          G[k] = 0.0;
+          return;
+        }
+        const double inertia = m[k] * u[k];
+        const double pair_forces = G[k] + X[k];
+        acc.v[1] += inertia * inertia;
+        acc.v[2] += pair_forces * pair_forces;
+        G[k] = pair_forces + inertia;
+        acc.v[0] += G[k] * G[k];
+      },
+      norms);
+  comm.sum(norms.v, 3);
+  // the other atoms: g = 0, m u / dt = -X, pair forces X
+  norms.v[1] += uncoupled_sq;
+  norms.v[2] += uncoupled_sq;
+  if (norms.v[0] == 0.0) return 0.0;
+  return std::sqrt(norms.v[0]) / (std::sqrt(norms.v[1]) + std::sqrt(norms.v[2]));
+}
+
+// out = H w over the owned atoms (w needs its ghosts); returns w . out (global)
+template <class Exec, class Comm>
+double ImplicitSolver<Exec, Comm>::product(const double *w, double *out)
+{
+  ++passes;
+  const double *m = mdt, *H = Exec::data(hot);
+  const int *IJ = Exec::data(hot_atoms);
+  double *T = Exec::data(pair_vec);
+  exec.for_each(
+      nactive, SQUEEZE_LAMBDA(const int t) {
+        const double *e = H + 4 * t;
+        const double *wi = w + 3 * IJ[2 * t], *wj = w + 3 * IJ[2 * t + 1];
+        const double approach =
+            -((wi[0] - wj[0]) * e[0] + (wi[1] - wj[1]) * e[1] + (wi[2] - wj[2]) * e[2]);
+        const double S = -e[3] * approach;    // slope * (w_i - w_j) . e
+        for (int c = 0; c < 3; c++) T[3 * t + c] = S * e[c];
+      });
+  const int *F = Exec::data(first), *I = Exec::data(incidence);
+  atoms_for_each(
+      true, SQUEEZE_LAMBDA(const int a) {
+        double sum[3] = {0.0, 0.0, 0.0};
+        for (int x = F[a]; x < F[a + 1]; x++) {
+          const double *se = T + 3 * (I[x] >> 1);
+          if (I[x] & 1)
+            for (int c = 0; c < 3; c++) sum[c] -= se[c];
+          else
+            for (int c = 0; c < 3; c++) sum[c] += se[c];
+        }
+        for (int c = 0; c < 3; c++) out[3 * a + c] = sum[c];
+      });
+  comm.reverse(out, 3);
+  Sums<1> dot;
+  dofs_sum(
+      SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
+        out[k] = m[k] == 0.0 ? 0.0 : out[k] + m[k] * w[k];
+        acc.v[0] += w[k] * out[k];
+      },
+      dot);
+  comm.sum(dot.v, 1);
+  return dot.v[0];
+}
+
+// 3x3 blocks of H per owned atom, inverted (held rows and columns: identity)
+template <class Exec, class Comm> void ImplicitSolver<Exec, Comm>::build_preconditioner()
+{
+  Exec::fit(block, 6 * static_cast<std::size_t>(nall));
+  double *Bl = Exec::data(block);
+  const double *H = Exec::data(hot);
+  const int *F = Exec::data(first), *I = Exec::data(incidence);
+  atoms_for_each(
+      true, SQUEEZE_LAMBDA(const int a) {
+        double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        for (int x = F[a]; x < F[a + 1]; x++) {
+          const double *e = H + 4 * (I[x] >> 1);
+          const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
+                               e[0] * e[1], e[0] * e[2], e[1] * e[2]};
+          for (int c = 0; c < 6; c++) sum[c] += e[3] * b[c];
+        }
+        for (int c = 0; c < 6; c++) Bl[6 * a + c] = sum[c];
+      });
+  comm.reverse(Bl, 6);
+  const double *m = mdt;
+  atoms_for_each(
+      false, SQUEEZE_LAMBDA(const int i) { invert_block(Bl + 6 * i, m + 3 * i); });
+}
+
+// out = B^-1 in with the inverted blocks, held components 0; returns the sums in.out, in.in.
+// With x: first the CG step x += alpha dx, in -= alpha din, in the same pass over the atoms.
+template <class Exec, class Comm>
+Sums<2> ImplicitSolver<Exec, Comm>::precondition(double *in, double *out, double alpha, double *x,
+                                                 const double *dx, const double *din)
+{
+  const double *Bl = Exec::data(block), *m = mdt;
+  const bool step = x != nullptr;
+  Sums<2> s;
+  atoms_sum(
+      SQUEEZE_LAMBDA(const int i, Sums<2> &acc) {
+        const double *B = Bl + 6 * i;
+        double *a = in + 3 * i;
+        if (step)
+          for (int c = 0; c < 3; c++) {
+            x[3 * i + c] += alpha * dx[3 * i + c];
+            a[c] -= alpha * din[3 * i + c];
+          }
+        double *o = out + 3 * i;
+        o[0] = B[0] * a[0] + B[3] * a[1] + B[4] * a[2];
+        o[1] = B[3] * a[0] + B[1] * a[1] + B[5] * a[2];
+        o[2] = B[4] * a[0] + B[5] * a[1] + B[2] * a[2];
+        for (int c = 0; c < 3; c++) {
+          if (m[3 * i + c] == 0.0) o[c] = 0.0;
+          acc.v[0] += a[c] * o[c];
+          acc.v[1] += a[c] * a[c];
+        }
+      },
+      s);
+  comm.sum(s.v, 2);
+  return s;
+}
+
+// p = -H^-1 g by preconditioned CG to relative residual eta; returns the iterations
+template <class Exec, class Comm>
+int ImplicitSolver<Exec, Comm>::newton_direction(double eta, int max_cg)
+{
+  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+  build_preconditioner();
+  Exec::fit(r, n3);
+  Exec::fit(z, n3);
+  Exec::fit(d, n3);
+  Exec::fit(q, n3);
+  Exec::assign(p, n3, 0.0);
+  double *R = Exec::data(r), *Z = Exec::data(z), *D = Exec::data(d), *Q = Exec::data(q),
+         *Pv = Exec::data(p);
+  const double *G = Exec::data(g);
+  dofs_for_each(SQUEEZE_LAMBDA(const int k) { R[k] = -G[k]; });
+  Sums<2> s = precondition(R, Z);
+  double rz = s.v[0];
+  const double r0 = std::sqrt(s.v[1]);
+  if (r0 == 0.0) return 0;
+  dofs_for_each(SQUEEZE_LAMBDA(const int k) { D[k] = Z[k]; });
+  int it = 0;
+  while (it < max_cg) {
+    ++it;
+    comm.forward(D, 3);
+    const double dq = product(D, Q);
+    if (!(dq > 0.0)) break;
+    const double alpha = rz / dq;
+    s = precondition(R, Z, alpha, Pv, D, Q);
+    if (std::sqrt(s.v[1]) <= eta * r0) break;
+    const double beta = s.v[0] / rz;
+    rz = s.v[0];
+    dofs_for_each(SQUEEZE_LAMBDA(const int k) { D[k] = Z[k] + beta * D[k]; });
+  }
+  return it;
+}
+
+// Phi(u + alpha w) and its derivative in alpha (u, w with ghosts). The pairs' speeds at u are
+// those gradient(u) left; their rates along w are computed by the first call of a line
+// (fresh) and kept for its other points.
+template <class Exec, class Comm>
+void ImplicitSolver<Exec, Comm>::line_values(const double *u, const double *w, double alpha,
+                                             double &phi, double &dphi, bool fresh)
+{
+  ++passes;
+  const ImplicitPair *P = pairs;
+  const double *m = mdt, *X = Exec::data(gext);
+  const int *A = Exec::data(active);
+  double *L = Exec::data(pair_value);
+  Sums<2> sp, sd;
+  exec.sum(
+      nactive,
+      SQUEEZE_LAMBDA(const int t, Sums<2> &acc) {
+        const ImplicitPair &qq = P[A[t]];
+        if (fresh) L[t] = pair_approach(qq, w);
+        const double dV = L[t];
+        const double V = qq.speed + alpha * dV;
+        const double F = damper_force(qq.law, V);
+        acc.v[0] +=
+            qq.weight() * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
+        acc.v[1] += qq.weight() * (F + guard_force(qq, V)) * dV;
+      },
+      sp);
+  dofs_sum(
+      SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
+        if (m[k] == 0.0) return;
+        const double uk = u[k] + alpha * w[k];
+        acc.v[0] += (0.5 * m[k] * uk + X[k]) * uk;    // with the explicit pairs' loads
+        acc.v[1] += (m[k] * uk + X[k]) * w[k];
+      },
+      sd);
+  double s[2] = {sp.v[0] + sd.v[0], sp.v[1] + sd.v[1]};
+  comm.sum(s, 2);
+  phi = s[0];
+  dphi = s[1];
+}
+
+// step length along p. Phi is convex along the line, so its derivative tells on which side of
+// the minimum a point lies. The Newton step is taken where Phi is still descending there
+// (then Phi fell) or falls enough (Armijo); where it is still descending, the step is also
+// stretched (x4) while it descends: the Newton matrix overestimates dF/dV of a pair whose
+// speed crosses zero for n < 1, and its steps are then short. Where the Newton step passed the
+// minimum, secant steps on dPhi/dalpha go back. The derivative, a sum without cancellation,
+// still decides where rounding hides Phi's decrease near the solution.
+template <class Exec, class Comm> double ImplicitSolver<Exec, Comm>::line_search(const double *u)
+{
+  // the slope at 0 is grad Phi . p (g is the gradient at u); Phi(u) only where Armijo needs it
+  const double *G = Exec::data(g), *Pv = Exec::data(p);
+  Sums<1> s0;
+  dofs_sum(
+      SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += G[k] * Pv[k]; }, s0);
+  comm.sum(s0.v, 1);
+  const double d0 = s0.v[0];
+  if (!(d0 < 0.0)) return 0.0;
+  double alpha = 1.0, phi, dphi;
+  line_values(u, Pv, alpha, phi, dphi, true);
+  // the full step, where it reaches close to the minimum along the line (|dPhi| at most 0.1 of
+  // its start: the strong Wolfe condition; Phi fell, since it still descends there). CG's
+  // step on a quadratic Phi ends at the minimum, and stretching it would cost two passes more.
+  if (dphi < 0.0 && dphi >= 0.1 * d0) return alpha;
+  if (dphi < 0.0) {
+    double lo = alpha, dlo = dphi;
+    for (int k = 0; k < 12 && dphi < 0.0; ++k) {
+      lo = alpha;
+      dlo = dphi;
+      alpha *= 4.0;
+      line_values(u, Pv, alpha, phi, dphi);
+    }
+    if (dphi < 0.0) return alpha;
+    const double next = lo + (alpha - lo) * dlo / (dlo - dphi);    // secant root in (lo, alpha)
+    line_values(u, Pv, next, phi, dphi);
+    return dphi <= 0.0 ? next : lo;
+  }
+  double phi0, slope0;
+  line_values(u, Pv, 0.0, phi0, slope0);
+  for (int k = 0; k < 60; ++k) {
+    if (dphi <= 0.0 || phi <= phi0 + 1e-4 * alpha * d0) return alpha;
+    double next = alpha * d0 / (d0 - dphi);    // root of the secant of dPhi on [0, alpha]
+    if (!(next > 0.05 * alpha)) next = 0.05 * alpha;
+    if (!(next < 0.95 * alpha)) next = 0.95 * alpha;
+    alpha = next;
+    line_values(u, Pv, alpha, phi, dphi);
+  }
+  return 0.0;
+}
+
+}    // namespace squeeze
+
+#endif
