@@ -23,6 +23,7 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "squeeze_compat.h"
+#include "squeeze_dispatch.h"
 #include "update.h"
 #include "utils.h"
 
@@ -33,7 +34,6 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 using namespace LAMMPS_NS;
 using squeeze::FilmMode;
@@ -89,8 +89,9 @@ PairSqueezePowerlaw::~PairSqueezePowerlaw()
   if (!copymode && outside_all > 0.0 && comm->me == 0)
     utils::logmesg(
         lmp,
-        "pair squeeze/powerlaw: in all runs {:.0f} pair evaluations of form {} fell "
-        "outside its c range [{}, {}] (c seen from {:.4g} to {:.4g}); f was continued there\n",
+        "pair squeeze/powerlaw: in all runs {:.0f} pair evaluations of form {} at the "
+        "sampled steps (run set-up and every check steps) fell outside its c range [{}, {}] "
+        "(c seen from {:.4g} to {:.4g}); f was continued there\n",
         outside_all, squeeze::form_name(kind), file.c_min, file.c_max, outside_cmin, outside_cmax);
   delete[] pvector;
   if (!copymode && modify->find_fix(stable_fix_id()) >= 0) modify->delete_fix(stable_fix_id());
@@ -136,91 +137,41 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   ev_init(eflag, vflag);
   if (neighbor->ago == 0) check_radii_against_cutoff();
 
-  const bool newton = force->newton_pair != 0;
   if (vreg_auto_any && !implicit_now() && shares_stale()) count_partners();
-    // one dispatch: form kind x power kind (from n, when every type pair has the same special n)
-    // x virial/energy tally x newton. Stable mode in dynamics: no force here; fix SQUEEZE_STABLE
-    // adds the implicit ones (stable_step) once every other force is known.
-#define SQUEEZE_DISPATCH_MODE(KIND, POW, EV, NEWTON) \
-  if (!implicit_now()) eval<KIND, POW, EV, NEWTON>();
-#define SQUEEZE_DISPATCH_FLAGS(KIND, POW)    \
-  if (evflag) {                              \
-    if (newton) {                            \
-      SQUEEZE_DISPATCH_MODE(KIND, POW, 1, 1) \
-    } else {                                 \
-      SQUEEZE_DISPATCH_MODE(KIND, POW, 1, 0) \
-    }                                        \
-  } else {                                   \
-    if (newton) {                            \
-      SQUEEZE_DISPATCH_MODE(KIND, POW, 0, 1) \
-    } else {                                 \
-      SQUEEZE_DISPATCH_MODE(KIND, POW, 0, 0) \
-    }                                        \
-  }
-#define SQUEEZE_DISPATCH(KIND)                                      \
-  switch (pow_kind) {                                               \
-    case squeeze::PowKind::HALF:                                    \
-      SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::HALF);         \
-      break;                                                        \
-    case squeeze::PowKind::ONE:                                     \
-      SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::ONE);          \
-      break;                                                        \
-    case squeeze::PowKind::THREE_HALVES:                            \
-      SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::THREE_HALVES); \
-      break;                                                        \
-    case squeeze::PowKind::GENERAL:                                 \
-      SQUEEZE_DISPATCH_FLAGS(KIND, squeeze::PowKind::GENERAL);      \
-      break;                                                        \
-  }
-  switch (kind) {
-    case FormKind::OCTAVE:
-      SQUEEZE_DISPATCH(FormKind::OCTAVE);
-      break;
-    case FormKind::A5:
-      SQUEEZE_DISPATCH(FormKind::A5);
-      break;
-    case FormKind::A4:
-      SQUEEZE_DISPATCH(FormKind::A4);
-      break;
-    case FormKind::B3:
-      SQUEEZE_DISPATCH(FormKind::B3);
-      break;
-    case FormKind::EXACT:
-      SQUEEZE_DISPATCH(FormKind::EXACT);
-      break;
-  }
-#undef SQUEEZE_DISPATCH
-#undef SQUEEZE_DISPATCH_FLAGS
-#undef SQUEEZE_DISPATCH_MODE
-
-  if (kind == FormKind::A5 || kind == FormKind::A4 || kind == FormKind::B3) {
-    double count = 0.0, cmin = INFINITY, cmax = 0.0;
-    if (kind == FormKind::A5) count_outside_range<FormKind::A5>(count, cmin, cmax);
-    if (kind == FormKind::A4) count_outside_range<FormKind::A4>(count, cmin, cmax);
-    if (kind == FormKind::B3) count_outside_range<FormKind::B3>(count, cmin, cmax);
-    tally_outside_range(count, cmin, cmax);
+  // Stable mode in dynamics: no force here; fix SQUEEZE_STABLE adds the implicit ones
+  // (stable_step) once every other force is known.
+  if (!implicit_now()) {
+    const bool newton = force->newton_pair != 0;
+    squeeze::with_form(kind, pow_kind, [&](auto form, auto pow) {
+      constexpr FormKind KIND = decltype(form)::value;
+      constexpr squeeze::PowKind POW = decltype(pow)::value;
+      if (evflag) {
+        if (newton)
+          eval<KIND, POW, 1, 1>();
+        else
+          eval<KIND, POW, 1, 0>();
+      } else {
+        if (newton)
+          eval<KIND, POW, 0, 1>();
+        else
+          eval<KIND, POW, 0, 0>();
+      }
+    });
   }
 
   if (vflag_fdotr) virial_fdotr_compute();
 
   if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) {
-    switch (kind) {
-      case FormKind::OCTAVE:
-        tau_min = smallest_relaxation_time<FormKind::OCTAVE>();
-        break;
-      case FormKind::A5:
-        tau_min = smallest_relaxation_time<FormKind::A5>();
-        break;
-      case FormKind::A4:
-        tau_min = smallest_relaxation_time<FormKind::A4>();
-        break;
-      case FormKind::B3:
-        tau_min = smallest_relaxation_time<FormKind::B3>();
-        break;
-      case FormKind::EXACT:
-        tau_min = smallest_relaxation_time<FormKind::EXACT>();
-        break;
-    }
+    squeeze::with_form(kind, squeeze::PowKind::GENERAL, [&](auto form, auto) {
+      constexpr FormKind KIND = decltype(form)::value;
+      tau_min = smallest_relaxation_time<KIND>();
+      // paper forms outside their file's c range: sampled at these steps, not paid every step
+      if (squeeze::is_paper_form(KIND)) {
+        double count = 0.0, cmin = INFINITY, cmax = 0.0;
+        count_outside_range<KIND>(count, cmin, cmax);
+        tally_outside_range(count, cmin, cmax);
+      }
+    });
     report_stiffness();
     if (!diagnose_next) report_solver();
     diagnose_next = false;
@@ -336,8 +287,7 @@ void PairSqueezePowerlaw::count_partners()
       if (!p.vreg_auto) continue;
       double rsq = 0.0;
       for (int d = 0; d < 3; d++) rsq += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
-      const double reach = radius[i] + radius[j] + p.gapcut + skin;
-      if (rsq > reach * reach) continue;
+      if (!squeeze::pair_is_capped_partner(p, rsq, radius[i], radius[j], skin)) continue;
       shares[i] += 1.0;
       if (newton || j < nlocal) shares[j] += 1.0;
     }
@@ -666,37 +616,9 @@ void PairSqueezePowerlaw::stable_step(int vflag)
       usol[3 * i + d] = h ? 0.0 : -dt * accel[4 * i + d];
     }
   }
-  switch (kind) {
-    case FormKind::OCTAVE:
-      // the specialised powers for OCTAVE, as the Kokkos style takes them (the same pairs)
-      switch (pow_kind) {
-        case squeeze::PowKind::HALF:
-          build_implicit_pairs<FormKind::OCTAVE, squeeze::PowKind::HALF>();
-          break;
-        case squeeze::PowKind::ONE:
-          build_implicit_pairs<FormKind::OCTAVE, squeeze::PowKind::ONE>();
-          break;
-        case squeeze::PowKind::THREE_HALVES:
-          build_implicit_pairs<FormKind::OCTAVE, squeeze::PowKind::THREE_HALVES>();
-          break;
-        case squeeze::PowKind::GENERAL:
-          build_implicit_pairs<FormKind::OCTAVE, squeeze::PowKind::GENERAL>();
-          break;
-      }
-      break;
-    case FormKind::A5:
-      build_implicit_pairs<FormKind::A5, squeeze::PowKind::GENERAL>();
-      break;
-    case FormKind::A4:
-      build_implicit_pairs<FormKind::A4, squeeze::PowKind::GENERAL>();
-      break;
-    case FormKind::B3:
-      build_implicit_pairs<FormKind::B3, squeeze::PowKind::GENERAL>();
-      break;
-    case FormKind::EXACT:
-      build_implicit_pairs<FormKind::EXACT, squeeze::PowKind::GENERAL>();
-      break;
-  }
+  squeeze::with_form(kind, pow_kind, [&](auto form, auto pow) {
+    build_implicit_pairs<decltype(form)::value, decltype(pow)::value>();
+  });
 
   PairComm pc{this, world, force->newton_pair != 0};
   squeeze::ImplicitSolver<squeeze::SerialExec, PairComm> solver(ipairs.data(), n_ipairs, nlocal,
@@ -826,19 +748,12 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
       const squeeze::PairParams &p = params[type[i] * stride + type[j]];
       const double reach = radius[i] + radius[j] + p.gapcut;
       if (rsq > reach * reach) continue;
-      squeeze::PairGeometry geo;
-      const double mi = mass_of(i), mj = mass_of(j);
       const double stop =
           capping ? squeeze::stop_rate_for(p, mass_share(i), mass_share(j), update->dt) : 0.0;
-      const double F = std::fabs(
-          squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo, stop));
-      const double speed = std::fabs(geo.vn);
-      if (speed == 0.0) continue;
-      // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-      double damping = geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
-      const double mu = mi * mj / (mi + mj);
-      if (!capping) damping = squeeze::implicit_damping(damping, p.n, mu, update->dt);
-      tau = std::fmin(tau, squeeze::relaxation_time(mu, damping));
+      tau = std::fmin(tau,
+                      squeeze::pair_relaxation_time<KIND>(p, std::sqrt(rsq), radius[i], radius[j],
+                                                          dvdx, mass_of(i), mass_of(j), stop,
+                                                          update->dt, capping));
     }
   }
   double all = tau;
@@ -847,8 +762,9 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
 }
 
 /* ----------------------------------------------------------------------
-   paper forms outside their c range: counted by a second pass over the pairs, paid only by
-   decks that chose a paper form (comparisons), so the force loop stays as it is
+   paper forms outside their c range: counted at the diagnostic steps by a second pass over the
+   pairs, paid only by decks that chose a paper form (comparisons), so the force loop stays as
+   it is
 ------------------------------------------------------------------------- */
 
 template <FormKind KIND>
@@ -873,12 +789,12 @@ void PairSqueezePowerlaw::count_outside_range(double &count, double &cmin, doubl
       const squeeze::PairParams &p = params[type[i] * stride + type[j]];
       const double reach = radius[i] + radius[j] + p.gapcut;
       if (rsq > reach * reach) continue;
-      squeeze::PairGeometry geo;
-      squeeze::pair_force<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx, geo);
-      if (geo.c == 0.0 || (geo.c >= p.form.c_lo && geo.c <= p.form.c_hi)) continue;
+      const double c =
+          squeeze::pair_c_outside_range<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx);
+      if (c == 0.0) continue;
       count += 1.0;
-      cmin = std::fmin(cmin, geo.c);
-      cmax = std::fmax(cmax, geo.c);
+      cmin = std::fmin(cmin, c);
+      cmax = std::fmax(cmax, c);
     }
   }
 }
@@ -1065,36 +981,30 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
 }
 
 // Resolves and reads the coefficient file on every rank (files are small).
-// Where the coefficient file NAME is, as LAMMPS finds potentials: the working directory, then
-// $LAMMPS_POTENTIALS; then the data directory of an installed LAMMPS,
-// bin/../share/lammps/potentials (CMake installs ours there). Empty, with the reason in
-// `missing`, where it is in none of them.
+// Where the coefficient file NAME is, as LAMMPS finds potentials (utils::get_potential_file_path:
+// the working directory, then $LAMMPS_POTENTIALS); then the potentials folder of the LAMMPS
+// installation this style was built for (SQUEEZE_INSTALLED_POTENTIALS, set by our CMake, where
+// `cmake --install` puts the shipped files). Empty, with the reason in `missing`, where it is in
+// none of them.
 std::string PairSqueezePowerlaw::locate_coefficient_file(const std::string &name,
                                                          std::string &missing)
 {
+#ifdef SQUEEZE_INSTALLED_POTENTIALS
+  const std::string installed = SQUEEZE_INSTALLED_POTENTIALS;
+#else
+  const std::string installed;
+#endif
   std::string path = utils::get_potential_file_path(name);
-  std::string installed;
-  char exe[PATH_MAX];
-  const ssize_t len = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
-  if (len > 0) {
-    exe[len] = '\0';
-    // the folder above bin/ (by hand: utils::path_dirname of 2021 is platform:: since)
-    std::string prefix = exe;
-    for (int up = 0; up < 2; up++) {
-      const auto slash = prefix.find_last_of('/');
-      prefix = slash == std::string::npos ? std::string() : prefix.substr(0, slash);
-    }
-    installed = prefix + "/share/lammps/potentials";
-  }
-  if (path.empty() && !installed.empty() && std::ifstream(installed + "/" + name).good())
+  if (path.empty() && !installed.empty() && utils::file_is_readable(installed + "/" + name))
     path = installed + "/" + name;
   if (path.empty()) {
-    missing =
-        fmt::format("{} not found: looked in the working directory, in $LAMMPS_POTENTIALS "
-                    "({}) and in {}; set LAMMPS_POTENTIALS to the potentials folder of "
-                    "squeeze-powerlaw or install it (cmake --install)",
-                    name, getenv("LAMMPS_POTENTIALS") ? getenv("LAMMPS_POTENTIALS") : "not set",
-                    installed.empty() ? "bin/../share/lammps/potentials" : installed);
+    missing = fmt::format(
+        "{} not found: looked in the working directory, in $LAMMPS_POTENTIALS ({}){}; set "
+        "LAMMPS_POTENTIALS to the potentials folder of squeeze-powerlaw or install it (cmake "
+        "--install)",
+        name, getenv("LAMMPS_POTENTIALS") ? getenv("LAMMPS_POTENTIALS") : "not set",
+        installed.empty() ? std::string(" (this build knows no installed share/lammps/potentials)")
+                          : " and in " + installed);
     return path;
   }
   char resolved[PATH_MAX];
@@ -1505,23 +1415,9 @@ double PairSqueezePowerlaw::single(int i, int j, int itype, int jtype, double rs
   const double r = std::sqrt(rsq);
   // the partner counts of the last force evaluation (none yet: the pair alone)
   const double stop = squeeze::stop_rate_for(p, mass_share(i), mass_share(j), update->dt);
-  switch (kind) {
-    case FormKind::OCTAVE:
-      fforce = squeeze::pair_fpair<FormKind::OCTAVE>(p, r, radi, radj, dvdx, stop);
-      break;
-    case FormKind::A5:
-      fforce = squeeze::pair_fpair<FormKind::A5>(p, r, radi, radj, dvdx, stop);
-      break;
-    case FormKind::A4:
-      fforce = squeeze::pair_fpair<FormKind::A4>(p, r, radi, radj, dvdx, stop);
-      break;
-    case FormKind::B3:
-      fforce = squeeze::pair_fpair<FormKind::B3>(p, r, radi, radj, dvdx, stop);
-      break;
-    case FormKind::EXACT:
-      fforce = squeeze::pair_fpair<FormKind::EXACT>(p, r, radi, radj, dvdx, stop);
-      break;
-  }
+  squeeze::with_form(kind, squeeze::PowKind::GENERAL, [&](auto form, auto) {
+    fforce = squeeze::pair_fpair<decltype(form)::value>(p, r, radi, radj, dvdx, stop);
+  });
   return 0.0;
 }
 

@@ -25,7 +25,7 @@
 #define SQUEEZE_PAIR_H
 
 #include "squeeze_core.h"
-#include "squeeze_implicit.h"
+#include "squeeze_damper.h"
 
 namespace squeeze {
 
@@ -146,9 +146,52 @@ SQUEEZE_FUNCTION double mass_share(double m, double z)
   return z > 1.0 ? m / z : m;
 }
 
-// Stable mode (squeeze_implicit.h): the pair's damper at its frozen gap, F = A |V|^n above vreg.
-// A is the force at unit approach speed of the plain power law; geo gets the geometry. P must
-// match p.n (or GENERAL).
+// The pair's relaxation time mu / (dF/dV) at its state, the law as the run's mode applies it
+// (INFINITY at V = 0): the plain mode (capping) with the cap `stop` of vreg auto (stop_rate_for;
+// 0: none), the stable mode (no cap) with its low-speed law for n < 1 (implicit_damping). The
+// body of tau_min in both styles.
+template <FormKind KIND>
+SQUEEZE_FUNCTION double pair_relaxation_time(const PairParams &p, double r, double radi,
+                                             double radj, double dvdx, double mi, double mj,
+                                             double stop, double dt, bool capping)
+{
+  PairGeometry geo;
+  double F = pair_force<KIND>(p, r, radi, radj, dvdx, geo, stop);
+  const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
+  if (speed == 0.0) return INFINITY;
+  if (F < 0.0) F = -F;
+  // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
+  double damping = geo.capped ? stop : damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+  const double mu = mi * mj / (mi + mj);
+  if (!capping) damping = implicit_damping(damping, p.n, mu, dt);
+  return relaxation_time(mu, damping);
+}
+
+// The film parameter c at which the pair's f is evaluated where that lies outside the form's
+// fitted range [c_lo, c_hi] (a paper form's file), else 0: the body of the range count
+template <FormKind KIND>
+SQUEEZE_FUNCTION double pair_c_outside_range(const PairParams &p, double r, double radi,
+                                             double radj, double dvdx)
+{
+  PairGeometry geo;
+  pair_force<KIND>(p, r, radi, radj, dvdx, geo);
+  if (geo.c == 0.0 || (geo.c >= p.form.c_lo && geo.c <= p.form.c_hi)) return 0.0;
+  return geo.c;
+}
+
+// vreg auto: whether the pair is one of its atoms' capped partners until the next neighbour-list
+// build (within gapcut + skin now: no pair closes by more than the skin in between); the body of
+// the partner count
+SQUEEZE_FUNCTION bool pair_is_capped_partner(const PairParams &p, double rsq, double radi,
+                                             double radj, double skin)
+{
+  const double reach = radi + radj + p.gapcut + skin;
+  return p.vreg_auto && rsq <= reach * reach;
+}
+
+// Stable mode (squeeze_damper.h; squeeze_implicit.h solves with it): the pair's damper at its
+// frozen gap, F = A |V|^n above vreg. A is the force at unit approach speed of the plain power
+// law; geo gets the geometry. P must match p.n (or GENERAL).
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, double radi,
                                                 double radj, PairGeometry &geo)

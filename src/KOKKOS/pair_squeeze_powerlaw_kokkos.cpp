@@ -24,6 +24,7 @@
 #include "neigh_list_kokkos.h"
 #include "neighbor.h"
 #include "squeeze_compat.h"
+#include "squeeze_dispatch.h"
 #include "update.h"
 
 #include <cstring>
@@ -222,43 +223,11 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
   // specialised powers only for OCTAVE, the paper forms (comparisons) take the general pow
   // (stable mode in dynamics: no force here; stable_step() adds the implicit ones)
   EV_FLOAT ev;
-  if (!implicit_now()) switch (form_kind()) {
-    case FormKind::OCTAVE:
-      switch (pow_kind) {
-        case PowKind::HALF:
-          dispatch<FormKind::OCTAVE, PowKind::HALF>(ev);
-          break;
-        case PowKind::ONE:
-          dispatch<FormKind::OCTAVE, PowKind::ONE>(ev);
-          break;
-        case PowKind::THREE_HALVES:
-          dispatch<FormKind::OCTAVE, PowKind::THREE_HALVES>(ev);
-          break;
-        case PowKind::GENERAL:
-          dispatch<FormKind::OCTAVE, PowKind::GENERAL>(ev);
-          break;
-      }
-      break;
-    case FormKind::A5:
-      dispatch<FormKind::A5, PowKind::GENERAL>(ev);
-      break;
-    case FormKind::A4:
-      dispatch<FormKind::A4, PowKind::GENERAL>(ev);
-      break;
-    case FormKind::B3:
-      dispatch<FormKind::B3, PowKind::GENERAL>(ev);
-      break;
-    case FormKind::EXACT:
-      error->all(FLERR, "pair_style squeeze/powerlaw/kk: form exact is host-only");
-      break;
-  }
-
-  if (form_kind() == FormKind::A5 || form_kind() == FormKind::A4 || form_kind() == FormKind::B3) {
-    double count = 0.0, cmin = INFINITY, cmax = 0.0;
-    if (form_kind() == FormKind::A5) count_outside_range_kk<FormKind::A5>(count, cmin, cmax);
-    if (form_kind() == FormKind::A4) count_outside_range_kk<FormKind::A4>(count, cmin, cmax);
-    if (form_kind() == FormKind::B3) count_outside_range_kk<FormKind::B3>(count, cmin, cmax);
-    tally_outside_range(count, cmin, cmax);
+  if (!implicit_now()) {
+    // (form exact: refused by init_style())
+    squeeze::with_form<false>(form_kind(), pow_kind, [&](auto form, auto pow) {
+      dispatch<decltype(form)::value, decltype(pow)::value>(ev);
+    });
   }
 
   if (vflag_global)
@@ -270,22 +239,16 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
   if (vflag_fdotr) pair_virial_fdotr_compute(this);
 
   if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) {
-    switch (form_kind()) {
-      case FormKind::OCTAVE:
-        tau_min = smallest_relaxation_time_kk<FormKind::OCTAVE>();
-        break;
-      case FormKind::A5:
-        tau_min = smallest_relaxation_time_kk<FormKind::A5>();
-        break;
-      case FormKind::A4:
-        tau_min = smallest_relaxation_time_kk<FormKind::A4>();
-        break;
-      case FormKind::B3:
-        tau_min = smallest_relaxation_time_kk<FormKind::B3>();
-        break;
-      case FormKind::EXACT:
-        break;
-    }
+    squeeze::with_form<false>(form_kind(), PowKind::GENERAL, [&](auto form, auto) {
+      constexpr FormKind KIND = decltype(form)::value;
+      tau_min = smallest_relaxation_time_kk<KIND>();
+      // paper forms outside their file's c range: sampled at these steps, not paid every step
+      if (squeeze::is_paper_form(KIND)) {
+        double count = 0.0, cmin = INFINITY, cmax = 0.0;
+        count_outside_range_kk<KIND>(count, cmin, cmax);
+        tally_outside_range(count, cmin, cmax);
+      }
+    });
     report_stiffness();
     if (!diagnose_next) report_solver();
     diagnose_next = false;
@@ -357,19 +320,12 @@ struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
       double r, dvdx;
       if (!this->inside(i, jj, j, r, dvdx)) continue;
       const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
-      squeeze::PairGeometry geo;
+      // (the shares exist only where a pair has vreg auto)
       const auto &s = this->shares;
-      const double stop =
-          capping && p.vreg_auto ? squeeze::stop_rate_for(p, s[i], s[j], this->dt) : 0.0;
-      double F = squeeze::pair_force<KIND>(p, r, this->radius[i], this->radius[j], dvdx, geo, stop);
-      const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
-      if (speed == 0.0) continue;
-      if (F < 0.0) F = -F;
-      // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-      double damping = geo.capped ? stop : squeeze::damping_coefficient(F, speed, p.n, p.vreg, 0.0);
-      const double mu = m[i] * m[j] / (m[i] + m[j]);
-      if (!capping) damping = squeeze::implicit_damping(damping, p.n, mu, this->dt);
-      const double t = squeeze::relaxation_time(mu, damping);
+      const double stop = capping && p.vreg_auto ? squeeze::stop_rate_for(p, s[i], s[j], this->dt)
+                                                 : 0.0;
+      const double t = squeeze::pair_relaxation_time<KIND>(
+          p, r, this->radius[i], this->radius[j], dvdx, m[i], m[j], stop, this->dt, capping);
       if (t < tau) tau = t;
     }
   }
@@ -404,12 +360,12 @@ struct SqueezeOutsideRange : SqueezePairScan<DeviceType> {
       double r, dvdx;
       if (!this->inside(i, jj, j, r, dvdx)) continue;
       const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
-      squeeze::PairGeometry geo;
-      squeeze::pair_force<KIND>(p, r, this->radius[i], this->radius[j], dvdx, geo);
-      if (!(geo.c < p.form.c_lo || geo.c > p.form.c_hi)) continue;
+      const double c =
+          squeeze::pair_c_outside_range<KIND>(p, r, this->radius[i], this->radius[j], dvdx);
+      if (c == 0.0) continue;
       t.count += 1.0;
-      if (geo.c < t.cmin) t.cmin = geo.c;
-      if (geo.c > t.cmax) t.cmax = geo.c;
+      if (c < t.cmin) t.cmin = c;
+      if (c > t.cmax) t.cmax = c;
     }
   }
 };
@@ -581,8 +537,7 @@ template <class DeviceType> struct SqueezeKokkosComm {
 // Where the memory is the host's (Serial, OpenMP), the mirror is the array itself and nothing is
 // copied; on a GPU the array goes through a host copy.
 template <class DeviceType>
-void PairSqueezePowerlawKokkos<DeviceType>::comm_device_array(double *data, int width,
-                                                              bool forward)
+void PairSqueezePowerlawKokkos<DeviceType>::comm_device_array(double *data, int width, bool forward)
 {
   const std::size_t n = static_cast<std::size_t>(width) * (atom->nlocal + atom->nghost);
   Kokkos::View<double *, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> device(data, n);
@@ -659,35 +614,10 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::stable_s
         });
   }
   k_params.template sync<DeviceType>();
-  switch (form_kind()) {
-    case FormKind::OCTAVE:
-      switch (pow_kind) {
-        case PowKind::HALF:
-          build_implicit_pairs_kk<FormKind::OCTAVE, PowKind::HALF>();
-          break;
-        case PowKind::ONE:
-          build_implicit_pairs_kk<FormKind::OCTAVE, PowKind::ONE>();
-          break;
-        case PowKind::THREE_HALVES:
-          build_implicit_pairs_kk<FormKind::OCTAVE, PowKind::THREE_HALVES>();
-          break;
-        case PowKind::GENERAL:
-          build_implicit_pairs_kk<FormKind::OCTAVE, PowKind::GENERAL>();
-          break;
-      }
-      break;
-    case FormKind::A5:
-      build_implicit_pairs_kk<FormKind::A5, PowKind::GENERAL>();
-      break;
-    case FormKind::A4:
-      build_implicit_pairs_kk<FormKind::A4, PowKind::GENERAL>();
-      break;
-    case FormKind::B3:
-      build_implicit_pairs_kk<FormKind::B3, PowKind::GENERAL>();
-      break;
-    case FormKind::EXACT:    // refused by init_style()
-      break;
-  }
+  // (form exact: refused by init_style())
+  squeeze::with_form<false>(form_kind(), pow_kind, [&](auto form, auto pow) {
+    build_implicit_pairs_kk<decltype(form)::value, decltype(pow)::value>();
+  });
 
   SqueezeKokkosComm<DeviceType> kc{this, world, force->newton_pair != 0};
   squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(
@@ -878,8 +808,7 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
           if (!p.vreg_auto) continue;
           double rsq = 0.0;
           for (int d = 0; d < 3; d++) rsq += (x_(i, d) - x_(j, d)) * (x_(i, d) - x_(j, d));
-          const double reach = radius_(i) + radius_(j) + p.gapcut + skin;
-          if (rsq > reach * reach) continue;
+          if (!squeeze::pair_is_capped_partner(p, rsq, radius_(i), radius_(j), skin)) continue;
           Kokkos::atomic_add(&z(i), 1.0);
           if (to_j && (newton || j < nlocal_)) Kokkos::atomic_add(&z(j), 1.0);
         }

@@ -1,0 +1,73 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   squeeze-powerlaw: the one switch over the form of f(n, c) and the kind of x^n.
+   SPDX-License-Identifier: GPL-2.0-or-later
+
+   A loop over pairs is compiled for one form and one power (squeeze_core.h: FormKind, PowKind),
+   so that neither is a branch per pair. with_form() turns the run's form and power into types
+   and calls the loop's caller with them; every style dispatches through it and nowhere else.
+   x^n is specialised (sqrt, identity, x sqrt x) for the default form OCTAVE only: the paper forms
+   and `exact` are for comparisons and take the general pow.
+------------------------------------------------------------------------- */
+
+#ifndef SQUEEZE_DISPATCH_H
+#define SQUEEZE_DISPATCH_H
+
+#include "squeeze_core.h"
+
+#include <type_traits>
+
+namespace squeeze {
+
+template <FormKind K> using FormTag = std::integral_constant<FormKind, K>;
+template <PowKind P> using PowTag = std::integral_constant<PowKind, P>;
+
+// the forms fitted by the papers, whose coefficient files cover a c range only
+inline bool is_paper_form(FormKind kind)
+{
+  return kind == FormKind::A5 || kind == FormKind::A4 || kind == FormKind::B3;
+}
+
+namespace detail {
+  // `exact` runs on the host only (quadrature): device dispatchers leave it out
+  template <bool WITH_EXACT> struct ExactCall {
+    template <class F> static void call(F &f)
+    {
+      f(FormTag<FormKind::EXACT>(), PowTag<PowKind::GENERAL>());
+    }
+  };
+  template <> struct ExactCall<false> {
+    template <class F> static void call(F &) {}
+  };
+}    // namespace detail
+
+// f(FormTag<form>(), PowTag<pow>()) for the run's form and power (pow: that of every type pair's
+// n, GENERAL where they differ). WITH_EXACT false: nothing is called for `exact`.
+template <bool WITH_EXACT = true, class F> void with_form(FormKind form, PowKind pow, F &&f)
+{
+  switch (form) {
+    case FormKind::OCTAVE:
+      switch (pow) {
+        case PowKind::HALF:
+          return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::HALF>());
+        case PowKind::ONE:
+          return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::ONE>());
+        case PowKind::THREE_HALVES:
+          return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::THREE_HALVES>());
+        case PowKind::GENERAL:
+          return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::GENERAL>());
+      }
+      return;
+    case FormKind::A5:
+      return f(FormTag<FormKind::A5>(), PowTag<PowKind::GENERAL>());
+    case FormKind::A4:
+      return f(FormTag<FormKind::A4>(), PowTag<PowKind::GENERAL>());
+    case FormKind::B3:
+      return f(FormTag<FormKind::B3>(), PowTag<PowKind::GENERAL>());
+    case FormKind::EXACT:
+      return detail::ExactCall<WITH_EXACT>::call(f);
+  }
+}
+
+}    // namespace squeeze
+
+#endif
