@@ -80,10 +80,14 @@ add_subdirectory(${SQUEEZE_STAGED_DIR}/cmake lammps)
 target_include_directories(lammps PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(lammps PRIVATE SQUEEZE_LAMMPS_VERSION=${SQUEEZE_LAMMPS_VERSION})
 # the shipped coefficient files go where LAMMPS installs its potentials (found at run time
-# through $LAMMPS_POTENTIALS or bin/../share/lammps/potentials, never a path into this tree)
+# through $LAMMPS_POTENTIALS or that installed folder, never a path into this tree)
 include(GNUInstallDirs)
 file(GLOB _squeeze_potentials ${PROJECT_SOURCE_DIR}/potentials/*.sqz)
 install(FILES ${_squeeze_potentials} DESTINATION ${CMAKE_INSTALL_DATADIR}/lammps/potentials)
+# the pair style looks there after $LAMMPS_POTENTIALS (only its own file gets the definition, so
+# LAMMPS is not rebuilt for it)
+set_property(SOURCE ${SQUEEZE_STAGED_DIR}/src/pair_squeeze_powerlaw.cpp TARGET_DIRECTORY lammps APPEND PROPERTY
+             COMPILE_DEFINITIONS SQUEEZE_INSTALLED_POTENTIALS="${CMAKE_INSTALL_FULL_DATADIR}/lammps/potentials")
 set_target_properties(lmp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # what the tests link and run

@@ -13,7 +13,7 @@ include(${_squeeze_top}/cmake/SqueezeLammpsVersion.cmake)
 include(${_squeeze_top}/cmake/SqueezeLammpsFlags.cmake)
 
 squeeze_lammps_version(${LAMMPS_SOURCE_DIR} SQUEEZE_LAMMPS_VERSION)
-load_cache(${LAMMPS_BUILD_DIR} READ_WITH_PREFIX LMP_ PKG_PLUGIN PKG_KOKKOS BUILD_SHARED_LIBS)
+load_cache(${LAMMPS_BUILD_DIR} READ_WITH_PREFIX LMP_ PKG_PLUGIN PKG_KOKKOS BUILD_SHARED_LIBS CMAKE_INSTALL_PREFIX)
 if(NOT LMP_PKG_PLUGIN OR NOT LMP_BUILD_SHARED_LIBS)
   message(FATAL_ERROR "squeeze-powerlaw: the LAMMPS in ${LAMMPS_BUILD_DIR} was built without PKG_PLUGIN=on and "
                       "BUILD_SHARED_LIBS=on; a plugin needs both (or compile the styles in: ./build.sh with "
@@ -40,7 +40,14 @@ set_target_properties(squeezeplugin PROPERTIES PREFIX "" SUFFIX ".so" LIBRARY_OU
 target_compile_options(squeezeplugin PRIVATE ${_lammps_flags} -O3)
 target_include_directories(squeezeplugin PRIVATE ${_squeeze_top}/src ${_squeeze_top}/src/KOKKOS
                                                  ${LAMMPS_SOURCE_DIR}/src ${LAMMPS_SOURCE_DIR}/src/KOKKOS)
+# the pair style looks for coefficient files, after $LAMMPS_POTENTIALS, where that LAMMPS installs
+# its potentials (and where `cmake --install` of this plugin puts ours)
+include(GNUInstallDirs)
+set(_installed_potentials ${LMP_CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/lammps/potentials)
+file(GLOB _squeeze_potentials ${_squeeze_top}/potentials/*.sqz)
+install(FILES ${_squeeze_potentials} DESTINATION ${_installed_potentials})
 target_compile_definitions(squeezeplugin PRIVATE SQUEEZE_LAMMPS_VERSION=${SQUEEZE_LAMMPS_VERSION}
+                                                 SQUEEZE_INSTALLED_POTENTIALS="${_installed_potentials}"
                                                  $<$<BOOL:${_kokkos}>:SQUEEZE_PLUGIN_KOKKOS>)
 if(_kokkos)
   # the Kokkos in liblammps was built with -fopenmp; the module needs the same OpenMP runtime
