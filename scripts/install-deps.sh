@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages squeeze-powerlaw builds with. Idempotent: skips what is there.
 set -euo pipefail
 packages=(build-essential cmake dpkg-dev openmpi-bin libopenmpi-dev libgsl-dev libyaml-dev
-          googletest libgtest-dev libbenchmark-dev gnuplot-nox xz-utils)
+          googletest libgtest-dev libbenchmark-dev gnuplot-nox xz-utils python3-numpy)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

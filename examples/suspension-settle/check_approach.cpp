@@ -6,8 +6,10 @@
 //   squeeze_core.h, plain power law: the deck sets vreg 0 and an smin the gap never reaches),
 //   B = R = 2 R1 R2 / (R1 + R2), c = R / s, f from the core's reference quadrature.
 // The ODE is also integrated without lubrication, for the approach time it would have.
+// X is given: run.sh passes bench/drag-factor.py's computed value, not the deck's fit of it, so
+// that a slip in the deck's formula shows up as a failed check.
 // Prints the worst relative gap error and the approach times; exit 1 if the error is above tol.
-//   check_approach FILE n K g rho d1 d2 gapcut s_end tol table.dat
+//   check_approach FILE n K g rho d1 d2 gapcut s_end tol table.dat X
 // FILE: lines "t gap vz" (a '#' line first). table.dat: t, gap LAMMPS, gap ODE, gap ODE without
 // lubrication, for the plot.
 // SPDX-License-Identifier: GPL-2.0-or-later
@@ -23,14 +25,6 @@
 #include <vector>
 
 namespace {
-
-// Creeping-flow drag correction of a sphere in a power-law fluid, F = 3 pi K d^(2-n) U^n X(n):
-// the closed form the deck uses (see settle.forces for its source), typed out again here so that
-// a slip in the deck's variable formula shows up as a failed check.
-double drag_correction(double n)
-{
-  return std::pow(6.0, 0.5 * (n - 1.0)) * std::pow(3.0 / (n * n + n + 1.0), n + 1.0);
-}
 
 struct Model {
   double n, K, g, m, d1, R1, R2, R, gapcut, cd, lub_prefactor;
@@ -98,8 +92,8 @@ double gap_at(const Trajectory &tr, double t)
 
 int main(int argc, char **argv)
 {
-  if (argc != 12) {
-    std::fprintf(stderr, "usage: check_approach FILE n K g rho d1 d2 gapcut s_end tol table.dat\n");
+  if (argc != 13) {
+    std::fprintf(stderr, "usage: check_approach FILE n K g rho d1 d2 gapcut s_end tol table.dat X\n");
     return 2;
   }
   Model M;
@@ -115,7 +109,7 @@ int main(int argc, char **argv)
   M.R2 = 0.5 * d2;
   M.R = 2.0 * M.R1 * M.R2 / (M.R1 + M.R2);
   M.m = rho * squeeze::PI / 6.0 * M.d1 * M.d1 * M.d1;
-  const double X = drag_correction(M.n);
+  const double X = std::atof(argv[12]);    // F = 3 pi K d^(2-n) U^n X(n)
   M.cd = 3.0 * squeeze::PI * M.K * X * std::pow(M.d1, 2.0 - M.n);
   M.lub_prefactor = 2.0 * squeeze::PI * M.K * std::pow((2.0 * M.n + 1.0) / M.n, M.n);
 

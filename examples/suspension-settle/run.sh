@@ -1,18 +1,20 @@
 #!/bin/bash
 # Spheres settling in a power-law fluid (n = 0.5, 1, 1.5, the same K), with the creeping-flow
-# one-body drag F = 3 pi K d^(2-n) U^n X(n) (X(n) of Renaud, Mauret & Chhabra 2004, as recalled:
-# see settle.drag), the lubrication film of squeeze/powerlaw and Hooke contacts (pair granular,
-# hybrid/overlay).
+# one-body drag F = 3 pi K d^(2-n) U^n X(n) (X(n) of a sphere in an unbounded fluid, computed by
+# bench/drag-factor.py: see settle.drag), the lubrication film of squeeze/powerlaw and Hooke
+# contacts (pair granular, hybrid/overlay).
 # Checks, and exits non-zero if one fails:
+#  (0) settle.drag's X(n) against bench/drag-factor.py and independent bounds (check_drag.sh);
 #  (1) one sphere settling from rest onto a fixed sphere (in.settle-pair), gap 0.5 R1 -> 0.01 R1:
-#      the LAMMPS gap history against the same model (gravity + drag + squeeze law) integrated
-#      as a 1-D ODE by RK4 in check_approach.cpp, max relative gap error < 1%, per n;
+#      the LAMMPS gap history against the same model (gravity + drag with the computed X +
+#      squeeze law) integrated as a 1-D ODE by RK4 in check_approach.cpp, max relative gap error
+#      < 1%, per n;
 #  (2) 392 polydisperse spheres (d 0.8..1.2, 7 x 7 x 8, volume fraction 0.185) settling onto a
 #      floor of frozen spheres on NP ranks: the settling speed U of the spheres above z = 6 over
 #      1 <= t <v_t> <= 4 within 0.9..1.05 of the mean isolated-sphere speed v_t of those same
 #      spheres (the model has no back flow), and the speeds in the order the isolated speeds
-#      predict: with g d^(1+n) / (18 K) = 1 at d = 1, v_t = X(n)^(-1/n) there, so X(0.5) = 1.43
-#      > 1 > X(1.5) = 0.50 gives U(1.5) > U(1) > U(0.5); U / v_t is printed beside Richardson-Zaki
+#      predict: with g d^(1+n) / (18 K) = 1 at d = 1, v_t = X(n)^(-1/n) there, so X(0.5) = 1.48
+#      > 1 > X(1.5) = 0.26 gives U(1.5) > U(1) > U(0.5); U / v_t is printed beside Richardson-Zaki
 #      (1 - phi0)^4.65 (the Newtonian creeping-flow exponent; report only: without back flow the
 #      model cannot reproduce it);
 #  (3) lubrication delays contacts: the times at which the contact count first reaches
@@ -87,6 +89,10 @@ delay_ratio() {
           if (k == M) printf "%.3f\n", s / k; else print "none" }' "$1" "$2"
 }
 
+# (0) the drag factor of settle.drag against bench/drag-factor.py's computed values (drag.csv)
+bash "$here/check_drag.sh" "$LMP" || fail "the drag factor X(n) of settle.drag"
+x_computed() { awk -F, -v n=$1 'NR > 1 && $1 + 0 == n + 0 {print $2}' drag.csv; }
+
 # (1) one sphere onto a fixed one against the 1-D ODE
 ${CXX:-g++} -O2 -std=c++17 -I"$root/src" -o check_approach "$here/check_approach.cpp"
 echo "suspension-settle: (1) one sphere (d 1) settling from rest onto a fixed sphere (d 1.2), K = $K (film K = $KLUB),"
@@ -94,7 +100,7 @@ echo "  g = $G, gapcut 0.25, smin 1e-5, vreg 0, dt 5e-5: LAMMPS gap history agai
 for n in $ns; do
   lmp_run log.pair.n$n "$LMP" -in "$here/in.settle-pair" -var n $n -var K $K -var Klub $KLUB -var g $G \
     -var dt 5e-5 -var printevery 20 -var out approach.n$n.dat
-  ./check_approach approach.n$n.dat $n $K $G 1.0 1.0 1.2 0.25 0.005 0.01 approach.n$n.table ||
+  ./check_approach approach.n$n.dat $n $K $G 1.0 1.0 1.2 0.25 0.005 0.01 approach.n$n.table "$(x_computed $n)" ||
     fail "n = $n: LAMMPS gap history off the ODE's"
 done
 
