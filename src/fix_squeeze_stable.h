@@ -1,11 +1,15 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   squeeze-powerlaw: internal fix of pair_style squeeze/powerlaw ... stable yes.
+   squeeze-powerlaw: the stable mode of pair_style squeeze/powerlaw ... stable yes, an internal
+   fix that the pair style creates last in init_style().
    SPDX-License-Identifier: GPL-2.0-or-later
 
-   The stable mode needs every other force on a pair (loads, contacts, gravity) to take the
-   pair's damper implicitly over the step; those are known only after all fixes have added
-   theirs. The pair style creates this fix last in init_style(), and its post_force() hands back
-   to the pair style, which holds the physics.
+   The stable mode takes every lubricated pair's damper implicitly over the step, as one coupled
+   problem (squeeze_implicit.h). It needs every other force of the step (loads, contacts, gravity),
+   which are known only after all other fixes have added theirs: at this fix's post_force(). The
+   fix owns the mode's state: the velocities v* the other forces give, the held atoms, the
+   solver's pairs and work vectors, its statistics and its ghost exchanges. From the pair style
+   it reads the per-type-pair parameters, the form, the neighbour list and the solver settings.
+   KOKKOS/fix_squeeze_stable_kokkos.h runs the same step on a Kokkos device.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -18,6 +22,11 @@ FixStyle(SQUEEZE_STABLE,FixSqueezeStable);
 #define LMP_FIX_SQUEEZE_STABLE_H
 
 #include "fix.h"
+#include "squeeze_exchange.h"
+#include "squeeze_implicit.h"
+
+#include <utility>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -28,10 +37,55 @@ class FixSqueezeStable : public Fix {
   void init() override;
   void setup(int) override;
   void post_force(int) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+
   void attach(class PairSqueezePowerlaw *owner) { pair = owner; }
+  // the log line of the solves since the last one (the pair style's check steps)
+  void report_solver();
+  // this run's solves that did not converge: the pair style's extract("stable_unconverged")
+  double unconverged_run = 0.0;
+
+  // the solver's ghost exchanges of per-atom arrays in host memory (squeeze_exchange.h)
+  void exchange(double *data, int width, bool forward)
+  {
+    ghosts.exchange(lmp, static_cast<Fix *>(this), data, width, forward);
+  }
+  void restrict_exchange(const double *atom_flags) { ghosts.restrict_to(atom_flags); }
+
+ protected:
+  class PairSqueezePowerlaw *pair;
+
+  // one coupled implicit step of all pairs (dynamics only; minimisation takes plain forces)
+  virtual void stable_step(int vflag);
+  bool implicit_now() const;
+  double mass_of(int i) const;
+
+  // held atoms (infinite mass in the solve), per owned atom: bits 0-2 force components set by a
+  // fix, bit 3 not moved; the fixes that hold them, found at init
+  std::vector<int> held;
+  int integrate_groups = 0, move_groups = 0;
+  std::vector<std::pair<int, int>> set_groups;    // (groupbit, components set)
+  void find_holding_fixes();
+  void find_held_atoms();
+
+  // statistics of the solves since the last report, and the warning of one that did not converge
+  void record_solve(const squeeze::ImplicitStats &st);
+  long stat_solves = 0, stat_newton = 0, stat_cg = 0, stat_unconverged = 0, stat_guard = 0,
+       stat_passes = 0;
+  int stat_newton_max = 0, warned_unconverged = 0;
+  double stat_residual_max = 0.0, stat_pairs = 0.0, stat_coupled = 0.0;
 
  private:
-  class PairSqueezePowerlaw *pair;
+  squeeze_exchange::GhostExchange ghosts;
+  std::vector<double> accel;    // per atom x 4: non-lubrication acceleration, held flag
+  std::vector<double> vstar, mdt, usol, fimpl;    // per atom x 3 (mdt: owned)
+  std::vector<squeeze::ImplicitPair> ipairs;      // [0, n_ipairs): this step's pairs
+  int n_ipairs = 0;
+  squeeze::ImplicitWorkspace<squeeze::SerialExec> iwork;
+  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs();
 };
 
 }    // namespace LAMMPS_NS

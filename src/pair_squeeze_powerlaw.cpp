@@ -63,19 +63,15 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
     maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
     stable_tol(1e-10), stable_iter(50), stable_all(false), vreg_auto_any(false), shares_build(-1),
-    integrate_groups(0), move_groups(0), stat_solves(0), stat_newton(0), stat_cg(0),
-    stat_unconverged(0), stat_guard(0), stat_passes(0), stat_newton_max(0), warned_unconverged(0),
-    stat_residual_max(0.0), stat_pairs(0.0), stat_coupled(0.0), unconverged_run(0.0),
-    comm_ptr(nullptr), comm_width(0), check_every(1000), diagnose_next(true), dt_warned(false),
-    tau_min(INFINITY), tau_reported(0.0), outside_run(0.0), outside_all(0.0),
-    outside_cmin(INFINITY), outside_cmax(0.0), outside_warned(false), announce(true)
+    check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
+    outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0),
+    outside_warned(false), announce(true)
 {
   nextra = 2;    // compute pair: tau_min, dt / tau_min
   pvector = new double[nextra];
   pvector[0] = INFINITY;
   pvector[1] = 0.0;
-  comm_forward = 4;    // stable mode: accelerations and held flags, solver vectors
-  comm_reverse = 8;    // stable mode: solver vectors, preconditioner blocks, split level sums
+  comm_forward = comm_reverse = 1;    // the partner counts of vreg auto
   single_enable = 1;
   restartinfo = 1;
   writedata = 1;
@@ -172,9 +168,7 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
         tally_outside_range(count, cmin, cmax);
       }
     });
-    report_stiffness();
-    if (!diagnose_next) report_solver();
-    diagnose_next = false;
+    report_diagnostics();
   }
 }
 
@@ -240,12 +234,19 @@ void PairSqueezePowerlaw::eval()
 }
 
 /* ----------------------------------------------------------------------
-   stable mode: one coupled implicit step of all lubricated pairs (squeeze_implicit.h)
+   stable mode (its fix: fix_squeeze_stable.h) and the partner counts of vreg auto
 ------------------------------------------------------------------------- */
 
 bool PairSqueezePowerlaw::implicit_now() const
 {
   return stable && update->whichflag == 1;
+}
+
+// the stable mode's fix (the Kokkos style makes its device variant), added without a suffix
+FixSqueezeStable *PairSqueezePowerlaw::add_stable_fix()
+{
+  return static_cast<FixSqueezeStable *>(
+      modify->add_fix(stable_fix_id() + " all SQUEEZE_STABLE", 0));
 }
 
 double PairSqueezePowerlaw::mass_of(int i) const
@@ -292,433 +293,32 @@ void PairSqueezePowerlaw::count_partners()
       if (newton || j < nlocal) shares[j] += 1.0;
     }
   }
-  if (newton) comm_array(shares.data(), 1, false);
-  comm_array(shares.data(), 1, true);
+  if (newton) exchange(shares.data(), 1, false);
+  exchange(shares.data(), 1, true);
   for (int i = 0; i < nall; i++) shares[i] = squeeze::mass_share(mass_of(i), shares[i]);
 }
 
-namespace {
-// the solver's communication: pair-owned forward/reverse comm and MPI sums
-struct PairComm {
-  PairSqueezePowerlaw *pair;
-  MPI_Comm world;
-  bool newton;
-  void forward(double *data, int width) { pair->comm_array(data, width, true); }
-  void reverse(double *data, int width)
-  {
-    if (newton) pair->comm_array(data, width, false);    // newton off: no ghost terms made
-  }
-  void sum(double *data, int count)
-  {
-    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
-  }
-  void restrict_to(const double *atom_flags) { pair->restrict_comm(atom_flags); }
-};
-}    // namespace
-
-// The solver's restriction: from here the exchanges carry only the atoms whose flag is > 0
-// (nullptr: all). Both sides of an exchange hold the same flags (a ghost's is its owner's), so
-// the k-th value that one side packs is the k-th that the other unpacks; the message is shorter
-// than the receive's bound, which MPI allows. Each swap's flagged atoms are listed at its first
-// use (by its send list, or its range of ghosts) and reused until the flags change.
-void PairSqueezePowerlaw::restrict_comm(const double *atom_flags)
+// the partner counts' exchanges (width 1): GhostExchange's pack functions
+int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int, int *)
 {
-  comm_mask = atom_flags;
-  comm_subsets.clear();
-}
-
-const std::vector<int> &PairSqueezePowerlaw::comm_subset(const int *list_, int first, int n)
-{
-  for (const auto &s : comm_subsets)
-    if (s.list == list_ && s.first == first && s.n == n) return s.atoms;
-  comm_subsets.push_back({list_, first, n, {}});
-  std::vector<int> &atoms = comm_subsets.back().atoms;
-  for (int k = 0; k < n; k++) {
-    const int a = list_ ? list_[k] : first + k;
-    if (comm_mask[a] > 0.0) atoms.push_back(a);
-  }
-  return atoms;
-}
-
-void PairSqueezePowerlaw::comm_array(double *data, int width, bool forward)
-{
-  if (comm->nprocs == 1) return exchange_with_images(data, width, forward);
-  exchange_through_swaps(data, width, forward);
-}
-
-void PairSqueezePowerlaw::exchange_through_swaps(double *data, int width, bool forward)
-{
-  comm_ptr = data;
-  comm_width = width;
-  if (forward)
-    squeeze_compat::forward_comm(comm, this);
-  else
-    squeeze_compat::reverse_comm(comm, this);
-  comm_ptr = nullptr;
-}
-
-namespace {
-// forward: each listed ghost's value is its atom's; reverse: it is added to its atom's.
-// ghosts: the listed ghosts (nullptr: nlocal .. nlocal + count); owner[a]: ghost a's atom. W > 0:
-// the width at compile time (the solver's vectors, 3 wide, unrolled)
-template <int W>
-void copy_images(double *data, int width, bool forward, const int *owner, const int *ghosts,
-                 int count, int nlocal)
-{
-  const int w = W > 0 ? W : width;
-  for (int h = 0; h < count; h++) {
-    const int a = ghosts ? ghosts[h] : nlocal + h;
-    double *const image = data + w * static_cast<bigint>(a);
-    double *const owned = data + w * static_cast<bigint>(owner[a]);
-    if (forward)
-      for (int c = 0; c < w; c++) image[c] = owned[c];
-    else
-      for (int c = 0; c < w; c++) owned[c] += image[c];
-  }
-}
-}    // namespace
-
-// One rank: a ghost's value is its owned atom's (forward), and a ghost's sum is added to that
-// atom's (reverse; LAMMPS adds an image of an image through the image between, the same sum).
-// A stable step on 1000 periodic spheres (bench/in.stable-cost) takes 2% less time at n = 1 and
-// 0.5 or 10 tau_min, where CG exchanges 2 arrays per iteration.
-void PairSqueezePowerlaw::exchange_with_images(double *data, int width, bool forward)
-{
-  const int nlocal = atom->nlocal, nghost = atom->nghost;
-  if (image_build != neighbor->ncalls || static_cast<int>(image_owner.size()) != nghost) {
-    // each atom's own index, sent through the swaps unrestricted: an image of an image receives
-    // the index its source received
-    std::vector<double> index(nlocal + nghost);
-    for (int i = 0; i < nlocal; i++) index[i] = i;
-    const double *const mask = comm_mask;
-    comm_mask = nullptr;
-    exchange_through_swaps(index.data(), 1, true);
-    comm_mask = mask;
-    image_owner.resize(nghost);
-    for (int g = 0; g < nghost; g++) image_owner[g] = static_cast<int>(index[nlocal + g]);
-    image_build = neighbor->ncalls;
-  }
-  // restricted: the flagged ghosts, listed at the first exchange under these flags
-  const int *ghosts = nullptr;
-  int count = nghost;
-  if (comm_mask) {
-    const std::vector<int> &flagged = comm_subset(nullptr, nlocal, nghost);
-    ghosts = flagged.data();
-    count = static_cast<int>(flagged.size());
-  }
-  const int *const owner = image_owner.data() - nlocal;
-  if (width == 3)
-    copy_images<3>(data, width, forward, owner, ghosts, count, nlocal);
-  else
-    copy_images<0>(data, width, forward, owner, ghosts, count, nlocal);
-}
-
-// The solve exchanges one array per CG iteration twice, most often 3 wide: that width unrolled,
-// and the contiguous sides as block copies; restricted, the flagged atoms of the swap.
-int PairSqueezePowerlaw::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/,
-                                           int * /*pbc*/)
-{
-  const int w = comm_width;
-  const double *const data = comm_ptr;
-  if (comm_mask) {
-    int m = 0;
-    for (const int a : comm_subset(list_, -1, n))
-      for (int c = 0; c < w; c++) buf[m++] = data[w * static_cast<bigint>(a) + c];
-    return m;
-  }
-  if (w == 3) {
-    for (int k = 0; k < n; k++) {
-      const double *const a = data + 3 * static_cast<bigint>(list_[k]);
-      buf[3 * k] = a[0];
-      buf[3 * k + 1] = a[1];
-      buf[3 * k + 2] = a[2];
-    }
-  } else {
-    for (int k = 0; k < n; k++)
-      for (int c = 0; c < w; c++) buf[w * k + c] = data[w * static_cast<bigint>(list_[k]) + c];
-  }
-  return w * n;
+  return ghosts.pack_forward(n, list_, buf);
 }
 
 void PairSqueezePowerlaw::unpack_forward_comm(int n, int first, double *buf)
 {
-  const int w = comm_width;
-  if (comm_mask) {
-    int m = 0;
-    for (const int a : comm_subset(nullptr, first, n))
-      for (int c = 0; c < w; c++) comm_ptr[w * static_cast<bigint>(a) + c] = buf[m++];
-    return;
-  }
-  std::copy(buf, buf + w * n, comm_ptr + w * static_cast<bigint>(first));
+  ghosts.unpack_forward(n, first, buf);
 }
 
 int PairSqueezePowerlaw::pack_reverse_comm(int n, int first, double *buf)
 {
-  const int w = comm_width;
-  if (comm_mask) {
-    int m = 0;
-    for (const int a : comm_subset(nullptr, first, n))
-      for (int c = 0; c < w; c++) buf[m++] = comm_ptr[w * static_cast<bigint>(a) + c];
-    return m;
-  }
-  const double *const from = comm_ptr + w * static_cast<bigint>(first);
-  std::copy(from, from + w * n, buf);
-  return w * n;
+  return ghosts.pack_reverse(n, first, buf);
 }
 
 void PairSqueezePowerlaw::unpack_reverse_comm(int n, int *list_, double *buf)
 {
-  const int w = comm_width;
-  double *const data = comm_ptr;
-  if (comm_mask) {
-    int m = 0;
-    for (const int a : comm_subset(list_, -1, n))
-      for (int c = 0; c < w; c++) data[w * static_cast<bigint>(a) + c] += buf[m++];
-    return;
-  }
-  if (w == 3) {
-    for (int k = 0; k < n; k++) {
-      double *const a = data + 3 * static_cast<bigint>(list_[k]);
-      a[0] += buf[3 * k];
-      a[1] += buf[3 * k + 1];
-      a[2] += buf[3 * k + 2];
-    }
-  } else {
-    for (int k = 0; k < n; k++)
-      for (int c = 0; c < w; c++) data[w * static_cast<bigint>(list_[k]) + c] += buf[w * k + c];
-  }
+  ghosts.unpack_reverse(n, list_, buf);
 }
 
-// Fixes that hold atoms in the solve (infinite mass): an atom outside every time-integration
-// fix's group does not move; fix move prescribes its atoms' motion; fix setforce and fix freeze
-// set the force of the components they name (their groups; a setforce region is not looked at).
-void PairSqueezePowerlaw::find_holding_fixes()
-{
-  integrate_groups = move_groups = 0;
-  set_groups.clear();
-  for (int k = 0; k < modify->nfix; k++) {
-    Fix *fix = modify->fix[k];
-    if (utils::strmatch(fix->style, "^move"))
-      move_groups |= fix->groupbit;
-    else if (fix->time_integrate)
-      integrate_groups |= fix->groupbit;
-    if (utils::strmatch(fix->style, "^freeze")) set_groups.emplace_back(fix->groupbit, 7);
-    const int comps = squeeze_compat::setforce_components(fix);
-    if (comps) set_groups.emplace_back(fix->groupbit, comps);
-  }
-}
-
-void PairSqueezePowerlaw::find_held_atoms()
-{
-  const int nlocal = atom->nlocal;
-  const int *const mask = atom->mask;
-  held.assign(nlocal, 0);
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & integrate_groups) || (mask[i] & move_groups)) held[i] = 8 | 7;
-    for (const auto &g : set_groups)
-      if (mask[i] & g.first) held[i] |= g.second;
-  }
-}
-
-// The solver's pairs from the neighbour list (squeeze::implicit_pair: frozen geometry, damper
-// law, v* approach speed, gap guard), written into an array that only grows (its length is the
-// list's, an upper bound), through local pointers: a store into a std::vector member would make
-// the compiler reload every member array of the loop after it.
-template <FormKind KIND, squeeze::PowKind P> void PairSqueezePowerlaw::build_implicit_pairs()
-{
-  const double *const *const x = atom->x;
-  const double *const radius = atom->radius;
-  const int *const type = atom->type;
-  const double *const rmass = atom->rmass_flag ? atom->rmass : nullptr;
-  const double *const mass = atom->mass;
-  const int nlocal = atom->nlocal;
-  const int stride = atom_ntypes + 1;
-  const bool newton = force->newton_pair != 0;
-  const double dt = update->dt;
-  const int inum = list->inum;
-  const int *const ilist = list->ilist;
-  const int *const numneigh = list->numneigh;
-  int *const *const firstneigh = list->firstneigh;
-  std::size_t bound = 0;
-  for (int ii = 0; ii < inum; ii++) bound += numneigh[ilist[ii]];
-  if (ipairs.size() < bound) ipairs.resize(bound + bound / 8);
-  squeeze::ImplicitPair *const pairs = ipairs.data();
-  const squeeze::PairParams *const par = params.data();
-  const double *const acc = accel.data();
-  const double *const vs = vstar.data();
-  int k = 0;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int *const jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    const double xi[3] = {x[i][0], x[i][1], x[i][2]};
-    const double radi = radius[i];
-    const double mi = rmass ? rmass[i] : mass[type[i]];
-    const bool held_i = acc[4 * i + 3] != 0.0;
-    const squeeze::PairParams *const row = par + type[i] * stride;
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      double del[3], rsq = 0.0;
-      for (int d = 0; d < 3; d++) {
-        del[d] = xi[d] - x[j][d];
-        rsq += del[d] * del[d];
-      }
-      const squeeze::PairParams &p = row[type[j]];
-      const double reach = radi + radius[j] + p.gapcut;
-      if (rsq > reach * reach) continue;
-      // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
-      const double mj = rmass ? rmass[j] : mass[type[j]];
-      const double mu = squeeze::implicit_reduced_mass(mi, mj, held_i, acc[4 * j + 3] != 0.0);
-      squeeze::ImplicitPair &q = pairs[k++];
-      squeeze::implicit_pair<KIND, P>(q, p, del, std::sqrt(rsq), radi, radius[j], vs + 3 * i,
-                                      vs + 3 * j, mu, dt);
-      q.i = i;
-      q.j = j;
-      q.to_j = (newton || j < nlocal) ? 1 : 0;
-    }
-  }
-  n_ipairs = k;
-}
-
-// Called by fix SQUEEZE_STABLE after every other force (and at set-up): the new velocities of
-// the next drift solve one backward-Euler step of all pairs' dampers together; the lubrication
-// forces that produce them through the integrator go into f and the pair virial.
-void PairSqueezePowerlaw::stable_step(int vflag)
-{
-  if (!implicit_now()) return;
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  const double dt = update->dt;
-  double **f = atom->f;
-  double **v = atom->v;
-  find_held_atoms();
-  // accelerations from everything but lubrication (compute() added none) and held flags of the
-  // owned atoms, sent to the ghosts; an atom that nothing moves keeps its velocity
-  accel.resize(4 * static_cast<std::size_t>(nall));    // owned set here, ghosts by the exchange
-  for (int i = 0; i < nlocal; i++) {
-    const double m = mass_of(i);
-    const bool still = held[i] & 8;
-    for (int d = 0; d < 3; d++) accel[4 * i + d] = still ? 0.0 : f[i][d] / m;
-    accel[4 * i + 3] = (held[i] & 7) == 7 ? 1.0 : 0.0;
-  }
-  comm_array(accel.data(), 4, true);
-  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
-  vstar.resize(n3);
-  for (int i = 0; i < nall; i++)
-    for (int d = 0; d < 3; d++) vstar[3 * i + d] = v[i][d] + dt * accel[4 * i + d];
-  // masses per degree of freedom (0: held), the guess v(n-1/2) - v*, the pairs
-  mdt.resize(3 * static_cast<std::size_t>(nlocal));
-  usol.resize(n3);    // owned set here, ghosts by the solver's first exchange
-  for (int i = 0; i < nlocal; i++) {
-    const double m = mass_of(i);
-    for (int d = 0; d < 3; d++) {
-      const bool h = held[i] & (1 << d);
-      mdt[3 * i + d] = h ? 0.0 : m / dt;
-      usol[3 * i + d] = h ? 0.0 : -dt * accel[4 * i + d];
-    }
-  }
-  squeeze::with_form(kind, pow_kind, [&](auto form, auto pow) {
-    build_implicit_pairs<decltype(form)::value, decltype(pow)::value>();
-  });
-
-  PairComm pc{this, world, force->newton_pair != 0};
-  squeeze::ImplicitSolver<squeeze::SerialExec, PairComm> solver(ipairs.data(), n_ipairs, nlocal,
-                                                                nall, mdt.data(), pc, iwork);
-  squeeze::ImplicitSettings set;
-  set.tol = stable_tol;
-  set.max_newton = stable_iter;
-  set.stiff_only = !stable_all;
-  const squeeze::ImplicitStats st = solver.solve(usol.data(), set);
-  record_solve(st);
-
-  // the implicit pair forces into f (held components keep what their fix set) and the virial
-  fimpl.assign(n3, 0.0);
-  Pair *top = force->pair;
-  // the integrator's virial request of this step (the pair's own fdotr flag is cleared once
-  // compute() has taken f . r, before these forces existed); per atom: vatom, and cvatom for
-  // centroid stress where the top-level pair style keeps one
-  const bool vglobal = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
-  const bool vatom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
-  const bool cvatom = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
-  for (int k = 0; k < n_ipairs; k++) {
-    const squeeze::ImplicitPair &q = ipairs[k];
-    double fc[3];
-    for (int d = 0; d < 3; d++) {
-      fc[d] = q.force * q.e[d];
-      fimpl[3 * q.i + d] += fc[d];
-      if (q.to_j) fimpl[3 * q.j + d] -= fc[d];
-    }
-    if (vglobal || vatom || cvatom) {
-      double del[3], w6[6];
-      for (int d = 0; d < 3; d++) del[d] = atom->x[q.i][d] - atom->x[q.j][d];
-      squeeze::implicit_pair_virial(q, del, w6);
-      if (vglobal)
-        for (int c = 0; c < 6; c++) top->virial[c] += q.weight() * w6[c];
-      if (vatom)
-        for (int c = 0; c < 6; c++) {
-          top->vatom[q.i][c] += 0.5 * w6[c];
-          if (q.to_j) top->vatom[q.j][c] += 0.5 * w6[c];
-        }
-      if (cvatom)
-        for (int c = 0; c < 9; c++) {
-          const double w = 0.5 * w6[c < 6 ? c : c - 3];    // central force: symmetric tensor
-          top->cvatom[q.i][c] += w;
-          if (q.to_j) top->cvatom[q.j][c] += w;
-        }
-    }
-  }
-  if (force->newton_pair) comm_array(fimpl.data(), 3, false);
-  for (int i = 0; i < nlocal; i++)
-    for (int d = 0; d < 3; d++)
-      if (!(held[i] & (1 << d)) || (held[i] & 8)) f[i][d] += fimpl[3 * i + d];
-}
-
-// Statistics of one solve for the log line, and the warning where it did not converge
-void PairSqueezePowerlaw::record_solve(const squeeze::ImplicitStats &st)
-{
-  ++stat_solves;
-  stat_newton += st.newton;
-  stat_cg += st.cg;
-  stat_guard += st.guard_rounds > 0 ? 1 : 0;
-  stat_newton_max = MAX(stat_newton_max, st.newton);
-  stat_residual_max = MAX(stat_residual_max, st.residual);
-  stat_pairs += st.pairs;
-  stat_passes += st.passes;
-  stat_coupled += st.coupled_pairs;
-  if (!st.converged || st.guard_violations) {
-    ++stat_unconverged;
-    unconverged_run += 1.0;
-    if (comm->me == 0 && warned_unconverged < 10)
-      error->warning(
-          FLERR,
-          "pair squeeze/powerlaw: stable step {} did not converge: relative residual {:.3g} "
-          "after {} Newton iterations (stable_tol {:.3g}, stable_iter {}), {} pairs closing "
-          "below half the gap floor; raise stable_iter or reduce the time step{}",
-          update->ntimestep, st.residual, st.newton, stable_tol, stable_iter, st.guard_violations,
-          warned_unconverged == 9 ? " (further warnings of this run suppressed)" : "");
-    ++warned_unconverged;
-  }
-}
-
-// The solver's iterations since the last report, with the stiffness log line
-void PairSqueezePowerlaw::report_solver()
-{
-  if (!stable || stat_solves == 0) return;
-  if (comm->me == 0)
-    utils::logmesg(
-        lmp,
-        "pair squeeze/powerlaw: step {}: stable mode: {} solves, Newton iterations {:.3g} per "
-        "solve (max {}), CG iterations {:.3g} per solve, largest relative residual {:.3g}, "
-        "coupled pairs {:.3g}% of {:.4g} per solve, {:.3g} passes over them per solve{}\n",
-        update->ntimestep, stat_solves, double(stat_newton) / stat_solves, stat_newton_max,
-        double(stat_cg) / stat_solves, stat_residual_max,
-        stat_pairs > 0.0 ? 100.0 * stat_coupled / stat_pairs : 0.0, stat_pairs / stat_solves,
-        double(stat_passes) / stat_solves,
-        stat_unconverged ? fmt::format(", {} not converged", stat_unconverged) : std::string());
-  stat_solves = stat_newton = stat_cg = stat_unconverged = stat_guard = stat_passes = 0;
-  stat_newton_max = 0;
-  stat_residual_max = 0.0;
-  stat_pairs = stat_coupled = 0.0;
-}
 /* ----------------------------------------------------------------------
    stiffness diagnostic: tau = m_eff / (dF/dV) with the pair's own reduced mass
 ------------------------------------------------------------------------- */
@@ -860,6 +460,15 @@ void PairSqueezePowerlaw::announce_coefficients()
                  coeff_path, date, squeeze::form_name(kind), range, ns);
 }
 
+// The log lines of a diagnostic step, once tau_min is known: the stiffness, and the stable mode's
+// solver (not at a run's set-up, where it has not solved yet)
+void PairSqueezePowerlaw::report_diagnostics()
+{
+  report_stiffness();
+  if (!diagnose_next && stable_fix) stable_fix->report_solver();
+  diagnose_next = false;
+}
+
 // A log line at set-up and whenever tau_min moved by more than a factor of 2 since the last one;
 // one warning per run when the time step is above tau_min in the plain mode.
 void PairSqueezePowerlaw::report_stiffness()
@@ -995,7 +604,7 @@ std::string PairSqueezePowerlaw::locate_coefficient_file(const std::string &name
   const std::string installed;
 #endif
   std::string path = utils::get_potential_file_path(name);
-  if (path.empty() && !installed.empty() && utils::file_is_readable(installed + "/" + name))
+  if (path.empty() && !installed.empty() && std::ifstream(installed + "/" + name).good())
     path = installed + "/" + name;
   if (path.empty()) {
     missing = fmt::format(
@@ -1234,6 +843,7 @@ void PairSqueezePowerlaw::init_style()
 
   // stable mode: the internal fix goes last, so that its post_force() sees every other force
   if (modify->find_fix(stable_fix_id()) >= 0) modify->delete_fix(stable_fix_id());
+  stable_fix = nullptr;
   if (stable) {
     // minimisation: plain forces (compute() adds them; the fix acts in dynamics only)
     if (utils::strmatch(update->integrate_style, "^respa"))
@@ -1243,16 +853,13 @@ void PairSqueezePowerlaw::init_style()
           "implicit step needs every force of the step at once; use run_style verlet",
           update->integrate_style);
     // one fix per pair-style instance (hybrid/overlay may hold several), told its pair directly
-    modify->add_fix(stable_fix_id() + " all SQUEEZE_STABLE");
-    static_cast<FixSqueezeStable *>(modify->fix[modify->find_fix(stable_fix_id())])->attach(this);
-    find_holding_fixes();
-    warned_unconverged = 0;
+    stable_fix = add_stable_fix();
+    stable_fix->attach(this);
   }
 
   // a new run: report the stiffness at its set-up, warn again if needed
   diagnose_next = true;
   outside_run = 0.0;
-  unconverged_run = 0.0;
   outside_warned = false;
   dt_warned = false;
   tau_reported = 0.0;
@@ -1429,7 +1036,8 @@ void *PairSqueezePowerlaw::extract(const char *str, int &dim)
   dim = 0;
   if (strcmp(str, "tau_min") == 0) return (void *) &tau_min;
   // stable mode: the solves of this run that did not converge
-  if (strcmp(str, "stable_unconverged") == 0) return (void *) &unconverged_run;
+  if (strcmp(str, "stable_unconverged") == 0)
+    return stable_fix ? (void *) &stable_fix->unconverged_run : (void *) &no_unconverged;
   // paper forms: pair evaluations outside the file's c range, this run and in all
   if (strcmp(str, "outside_run") == 0) return (void *) &outside_run;
   if (strcmp(str, "outside_all") == 0) return (void *) &outside_all;

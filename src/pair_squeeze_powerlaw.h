@@ -16,7 +16,7 @@ PairStyle(squeeze/powerlaw,PairSqueezePowerlaw);
 
 #include "pair.h"
 #include "squeeze_coeffs.h"
-#include "squeeze_implicit.h"
+#include "squeeze_exchange.h"
 #include "squeeze_pair.h"
 
 #include <memory>
@@ -51,6 +51,19 @@ class PairSqueezePowerlaw : public Pair {
     return params[i * (atom_ntypes + 1) + j];
   }
   squeeze::FormKind form_kind() const { return kind; }
+  // what the stable mode's fix reads: the parameters of type pair (i, j) at i * type_stride() + j,
+  // the power of x^n, the solver's settings
+  const squeeze::PairParams *type_params() const { return params.data(); }
+  int type_stride() const { return atom_ntypes + 1; }
+  squeeze::PowKind power_kind() const { return pow_kind; }
+  squeeze::ImplicitSettings stable_settings() const
+  {
+    squeeze::ImplicitSettings set;
+    set.tol = stable_tol;
+    set.max_newton = stable_iter;
+    set.stiff_only = !stable_all;
+    return set;
+  }
 
   // vreg as stored per type pair: >= 0 a speed; VREG_AUTO: the linear law below the speed at
   // which the pair would stop within one step (squeeze::pair_force); VREG_DEFAULT: auto for
@@ -92,31 +105,16 @@ class PairSqueezePowerlaw : public Pair {
   template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void eval();
 
   // stable mode (pair_style ... stable yes): after all other forces, one coupled implicit step
-  // of all pairs' dampers (squeeze_implicit.h; fix SQUEEZE_STABLE calls stable_step()); in
-  // dynamics compute() then adds no lubrication force, stable_step() adds the implicit ones
+  // of all pairs' dampers, by the internal fix SQUEEZE_STABLE (fix_squeeze_stable.h); in
+  // dynamics compute() then adds no lubrication force
   bool stable;
   double stable_tol;            // relative residual of the solve
   int stable_iter;              // Newton iterations per solve
   bool stable_all;              // stable_pairs all: every pair coupled (default stiff: the split)
   bool implicit_now() const;    // stable yes and dynamics (minimisation: plain forces)
-  std::vector<double> accel;    // per atom x 4: non-lubrication acceleration, held flag
-  std::vector<double> vstar, mdt, usol, fimpl;    // per atom x 3 (mdt: owned)
-  std::vector<squeeze::ImplicitPair> ipairs;      // [0, n_ipairs): this step's pairs
-  int n_ipairs = 0;
-  squeeze::ImplicitWorkspace<squeeze::SerialExec> iwork;
-  std::vector<int> held;    // per owned atom: bits 0-2 force set by a fix, bit 3 not moved
-  // which fixes hold atoms, found at init: integrators' groups, fix move, setforce, freeze
-  int integrate_groups, move_groups;
-  std::vector<std::pair<int, int>> set_groups;    // (groupbit, components set)
-  void find_holding_fixes();
-  void find_held_atoms();
-  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs();
-  // solver statistics since the last report
-  long stat_solves, stat_newton, stat_cg, stat_unconverged, stat_guard, stat_passes;
-  int stat_newton_max, warned_unconverged;
-  double stat_residual_max, stat_pairs, stat_coupled;
-  // the solves of this run that did not converge: extract("stable_unconverged")
-  double unconverged_run;
+  class FixSqueezeStable *stable_fix = nullptr;    // made at init_style
+  virtual class FixSqueezeStable *add_stable_fix();
+  double no_unconverged = 0.0;    // extract("stable_unconverged") without the stable mode
   double mass_of(int i) const;    // per-atom or per-type mass
 
   // vreg auto in packings: per atom (owned and ghost) the number z of its vreg-auto pairs that
@@ -133,25 +131,8 @@ class PairSqueezePowerlaw : public Pair {
     return i < static_cast<int>(shares.size()) ? shares[i] : mass_of(i);
   }
 
-  // pair-owned communication of one per-atom array of comm_width doubles
-  double *comm_ptr;
-  int comm_width;
-  // the solver's restriction (restrict_comm): the flags, and per swap the atoms that travel
-  const double *comm_mask = nullptr;
-  struct CommSubset {
-    const int *list;    // the swap's send list (pack forward, unpack reverse), or nullptr and
-    int first, n;       // its ghosts first .. first + n (unpack forward, pack reverse)
-    std::vector<int> atoms;
-  };
-  std::vector<CommSubset> comm_subsets;
-  const std::vector<int> &comm_subset(const int *list_, int first, int n);
-  // On one rank every ghost is a periodic image of an owned atom: the exchanges are copies from
-  // (forward) and sums into (reverse) that atom, without the swaps' packing and messages.
-  // image_owner[g - nlocal]: the owned atom of ghost g, found by one exchange per neighbour build
-  std::vector<int> image_owner;
-  bigint image_build = -1;    // neighbor->ncalls when image_owner was found
-  void exchange_with_images(double *data, int width, bool forward);
-  void exchange_through_swaps(double *data, int width, bool forward);    // any number of ranks
+  // the partner counts' ghost exchanges (squeeze_exchange.h)
+  squeeze_exchange::GhostExchange ghosts;
 
   // stiffness diagnostic: smallest pair relaxation time tau = m_eff / (dF/dV), at set-up and
   // every check_every steps (0: set-up only); pvector = {tau_min, dt / tau_min}
@@ -160,8 +141,7 @@ class PairSqueezePowerlaw : public Pair {
   double tau_min, tau_reported;
   template <squeeze::FormKind KIND> double smallest_relaxation_time();
   void report_stiffness();
-  void report_solver();
-  void record_solve(const squeeze::ImplicitStats &st);
+  void report_diagnostics();
 
   // paper forms (A4, A5, B3) outside the file's c range, where f is continued
   // (squeeze::paper_form_continued): pair evaluations counted per run and in all, with the
@@ -176,11 +156,14 @@ class PairSqueezePowerlaw : public Pair {
   void announce_coefficients();
 
  public:
-  virtual void stable_step(int vflag);    // the kk style runs it on its device
   // ID of the internal fix of this instance's stable mode
   std::string stable_fix_id() const { return "SQUEEZE_STABLE_" + std::to_string(instance_me); }
-  void comm_array(double *data, int width, bool forward);
-  void restrict_comm(const double *atom_flags);
+  // a per-atom array (owned and ghost atoms, width values each) in host memory through this
+  // style's ghost exchange
+  void exchange(double *data, int width, bool forward)
+  {
+    ghosts.exchange(lmp, static_cast<Pair *>(this), data, width, forward);
+  }
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;

@@ -12,8 +12,9 @@
      `neighbor->requests[i]`; since then `neighbor->add_request(this, flags)` and NeighRequest
      setters (its fields are protected).
    - finding fixes by style: 2021 loops over `modify->fix`; since then `modify->get_fix_by_style()`.
-   - pair-owned per-atom communication: 2021 `comm->forward_comm_pair(pair)` and
-     `reverse_comm_pair`; since then overloads `comm->forward_comm(pair)` and `reverse_comm`.
+   - pair- and fix-owned per-atom communication: 2021 `comm->forward_comm_pair(pair)`,
+     `forward_comm_fix(fix)` and their reverse; since then overloads `comm->forward_comm(pair)`,
+     `comm->forward_comm(fix)` and `reverse_comm`.
    - yes/no keywords: utils::logical() is not in 29 Sep 2021; squeeze_compat::logical() reads
      the same words in every release. Missing values: utils::missing_cmd_args() (2025, 2026).
    The rest of the Pair API the style uses (error->all with fmt arguments, utils::numeric,
@@ -95,6 +96,26 @@ inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Pair *pair)
   comm->reverse_comm(pair);
 #else
   comm->reverse_comm_pair(pair);
+#endif
+}
+
+// The same for fix-owned communication (Fix::pack_forward_comm etc.): forward_comm_fix /
+// reverse_comm_fix in 2021
+inline void forward_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Fix *fix)
+{
+#if SQUEEZE_LAMMPS_NEW_API
+  comm->forward_comm(fix);
+#else
+  comm->forward_comm_fix(fix);
+#endif
+}
+
+inline void reverse_comm(LAMMPS_NS::Comm *comm, LAMMPS_NS::Fix *fix)
+{
+#if SQUEEZE_LAMMPS_NEW_API
+  comm->reverse_comm(fix);
+#else
+  comm->reverse_comm_fix(fix);
 #endif
 }
 

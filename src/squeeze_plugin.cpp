@@ -12,6 +12,7 @@
 #include "fix_squeeze_stable.h"
 #include "pair_squeeze_powerlaw.h"
 #ifdef SQUEEZE_PLUGIN_KOKKOS
+#include "fix_squeeze_stable_kokkos.h"
 #include "pair_squeeze_powerlaw_kokkos.h"
 #endif
 
@@ -36,6 +37,14 @@ Pair *make_pair_kk(LAMMPS *lmp)
 Pair *make_pair_kk_host(LAMMPS *lmp)
 {
   return new PairSqueezePowerlawKokkos<LMPHostType>(lmp);
+}
+Fix *make_stable_fix_kk(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixSqueezeStableKokkos<LMPDeviceType>(lmp, narg, arg);
+}
+Fix *make_stable_fix_kk_host(LAMMPS *lmp, int narg, char **arg)
+{
+  return new FixSqueezeStableKokkos<LMPHostType>(lmp, narg, arg);
 }
 #endif
 }    // namespace
@@ -70,6 +79,17 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   (*register_plugin)(&plugin, lmp);
   plugin.name = "squeeze/powerlaw/kk/host";
   plugin.creator.v1 = (lammpsplugin_factory1 *) &make_pair_kk_host;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.info = "internal fix of pair squeeze/powerlaw/kk stable yes";
+  plugin.name = "SQUEEZE_STABLE/kk";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &make_stable_fix_kk;
+  (*register_plugin)(&plugin, lmp);
+  plugin.name = "SQUEEZE_STABLE/kk/device";
+  (*register_plugin)(&plugin, lmp);
+  plugin.name = "SQUEEZE_STABLE/kk/host";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &make_stable_fix_kk_host;
   (*register_plugin)(&plugin, lmp);
 #endif
 }

@@ -25,6 +25,8 @@
 #include "neighbor.h"
 #include "squeeze_compat.h"
 #include "squeeze_dispatch.h"
+#include "squeeze_kokkos_exchange.h"
+#include "fix_squeeze_stable_kokkos.h"
 #include "update.h"
 
 #include <cstring>
@@ -39,7 +41,7 @@ using squeeze::PowKind;
 
 template <class DeviceType>
 PairSqueezePowerlawKokkos<DeviceType>::PairSqueezePowerlawKokkos(LAMMPS *lmp) :
-    PairSqueezePowerlaw(lmp), neighflag(HALF), nlocal(0), nall(0), n_ipairs(0)
+    PairSqueezePowerlaw(lmp), neighflag(HALF), nlocal(0), nall(0)
 {
   kokkosable = 1;
   atomKK = (AtomKokkos *) atom;
@@ -82,17 +84,6 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
     error->all(FLERR, "pair_style squeeze/powerlaw/kk needs per-atom masses (atom_style sphere)");
 
   PairSqueezePowerlaw::init_style();
-
-  // stable mode: the internal fix (made by the CPU class) asks ModifyKokkos for no data, so that
-  // its post_force() does not mark every host array modified over this style's device forces;
-  // stable_step() syncs and marks what it reads and writes
-  if (stable) {
-    Fix *fix = modify->fix[modify->find_fix(stable_fix_id())];
-    fix->kokkosable = 1;
-    fix->execution_space = execution_space;
-    fix->datamask_read = EMPTY_MASK;
-    fix->datamask_modify = EMPTY_MASK;
-  }
 
   // the CPU class made a plain half list request; make it a Kokkos one, half or full
   neighflag = lmp->kokkos->neighflag;
@@ -249,9 +240,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
         tally_outside_range(count, cmin, cmax);
       }
     });
-    report_stiffness();
-    if (!diagnose_next) report_solver();
-    diagnose_next = false;
+    report_diagnostics();
   }
 }
 
@@ -502,290 +491,13 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.vflag_global = vflag_global;
   kernel.vflag_atom = vflag_atom;
 }
-/* ----------------------------------------------------------------------
-   stable mode on the device: PairSqueezePowerlaw::stable_step() with its arrays in DeviceType's
-   memory, the pairs built by a kernel (squeeze::implicit_pair, as the CPU class builds them) and
-   the solver's loops as kernels (squeeze::KokkosExec)
-------------------------------------------------------------------------- */
-
-namespace {
-// a view of n entries, reallocated only when n changes (at reneighbouring)
-template <class View> void fit(View &view, std::size_t n, const char *name)
-{
-  if (view.extent(0) != n)
-    view = View(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(name)), n);
-}
-
-// the solver's communication: device arrays through the pair style's ghost exchange, MPI sums
-template <class DeviceType> struct SqueezeKokkosComm {
-  PairSqueezePowerlawKokkos<DeviceType> *pair;
-  MPI_Comm world;
-  bool newton;
-  void forward(double *data, int width) { pair->comm_device_array(data, width, true); }
-  void reverse(double *data, int width)
-  {
-    if (newton) pair->comm_device_array(data, width, false);    // newton off: no ghost terms
-  }
-  void sum(double *data, int count)
-  {
-    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
-  }
-  void restrict_to(const double *) {}    // every atom travels (the device buffers' copies)
-};
-}    // namespace
-
-// Where the memory is the host's (Serial, OpenMP), the mirror is the array itself and nothing is
-// copied; on a GPU the array goes through a host copy.
-template <class DeviceType>
-void PairSqueezePowerlawKokkos<DeviceType>::comm_device_array(double *data, int width, bool forward)
-{
-  const std::size_t n = static_cast<std::size_t>(width) * (atom->nlocal + atom->nghost);
-  Kokkos::View<double *, DeviceType, Kokkos::MemoryTraits<Kokkos::Unmanaged>> device(data, n);
-  auto host = Kokkos::create_mirror_view(device);
-  Kokkos::deep_copy(host, device);
-  // CommKokkos sends a device pair style's arrays through its pack_*_kokkos() functions, which
-  // this style does not have: the host path calls the CPU class's pack functions
-  const ExecutionSpace space = execution_space;
-  execution_space = Host;
-  comm_array(host.data(), width, forward);
-  execution_space = space;
-  Kokkos::deep_copy(device, host);
-}
-
-template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::stable_step(int vflag)
-{
-  if (!implicit_now()) return;
-  atomKK->sync(execution_space, X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | RMASS_MASK);
-  atomKK->sync(Host, MASK_MASK);
-  take_atom_views();
-  const double dt = update->dt;
-  using Range = Kokkos::RangePolicy<DeviceType>;
-
-  // held atoms (host: fix groups and masks) to the device
-  find_held_atoms();
-  fit(d_held, nlocal, "pair:squeeze:held");
-  {
-    auto mirror = Kokkos::create_mirror_view(d_held);
-    for (int i = 0; i < nlocal; i++) mirror(i) = held[i];
-    Kokkos::deep_copy(d_held, mirror);
-  }
-
-  // accelerations from everything but lubrication and held flags of the owned atoms, sent to the
-  // ghosts; an atom that nothing moves keeps its velocity
-  fit(d_accel, 4 * static_cast<std::size_t>(nall), "pair:squeeze:accel");
-  fit(d_vstar, 3 * static_cast<std::size_t>(nall), "pair:squeeze:vstar");
-  fit(d_usol, 3 * static_cast<std::size_t>(nall), "pair:squeeze:usol");
-  fit(d_mdt, 3 * static_cast<std::size_t>(nlocal), "pair:squeeze:mdt");
-  Kokkos::deep_copy(d_accel, 0.0);
-  Kokkos::deep_copy(d_usol, 0.0);
-  {
-    auto accel_ = d_accel;
-    auto held_ = d_held;
-    auto f_ = f;
-    auto m_ = rmass;
-    Kokkos::parallel_for(
-        Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
-          const bool still = held_(i) & 8;
-          for (int d = 0; d < 3; d++) accel_(4 * i + d) = still ? 0.0 : f_(i, d) / m_(i);
-          accel_(4 * i + 3) = (held_(i) & 7) == 7 ? 1.0 : 0.0;
-        });
-  }
-  comm_device_array(d_accel.data(), 4, true);
-  {
-    // v*, masses per degree of freedom (0: held), the guess v(n-1/2) - v*
-    auto accel_ = d_accel;
-    auto vstar_ = d_vstar;
-    auto mdt_ = d_mdt;
-    auto usol_ = d_usol;
-    auto held_ = d_held;
-    auto v_ = v;
-    auto m_ = rmass;
-    Kokkos::parallel_for(
-        Range(0, nall), KOKKOS_LAMBDA(const int i) {
-          for (int d = 0; d < 3; d++) vstar_(3 * i + d) = v_(i, d) + dt * accel_(4 * i + d);
-        });
-    Kokkos::parallel_for(
-        Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
-          for (int d = 0; d < 3; d++) {
-            const bool h = held_(i) & (1 << d);
-            mdt_(3 * i + d) = h ? 0.0 : m_(i) / dt;
-            usol_(3 * i + d) = h ? 0.0 : -dt * accel_(4 * i + d);
-          }
-        });
-  }
-  k_params.template sync<DeviceType>();
-  // (form exact: refused by init_style())
-  squeeze::with_form<false>(form_kind(), pow_kind, [&](auto form, auto pow) {
-    build_implicit_pairs_kk<decltype(form)::value, decltype(pow)::value>();
-  });
-
-  SqueezeKokkosComm<DeviceType> kc{this, world, force->newton_pair != 0};
-  squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(
-      d_ipairs.data(), n_ipairs, nlocal, nall, d_mdt.data(), kc, d_iwork);
-  squeeze::ImplicitSettings set;
-  set.tol = stable_tol;
-  set.max_newton = stable_iter;
-  set.stiff_only = !stable_all;
-  record_solve(solver.solve(d_usol.data(), set));
-  implicit_forces_kk(vflag);
-}
-
-// The pairs inside gapcut, in list order: a count per list entry, its prefix sum, then the pairs
-// (squeeze::implicit_pair). A full list holds a pair of owned atoms twice; the solve takes it
-// from its lower index.
-template <class DeviceType>
-template <FormKind KIND, PowKind P>
-void PairSqueezePowerlawKokkos<DeviceType>::build_implicit_pairs_kk()
-{
-  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
-  auto neighbors = k_list->d_neighbors;
-  auto ilist = k_list->d_ilist;
-  auto numneigh = k_list->d_numneigh;
-  const int inum = list->inum;
-  auto x_ = x;
-  auto radius_ = radius;
-  auto m_ = rmass;
-  auto type_ = type;
-  auto params = k_params.template view<DeviceType>();
-  auto vstar_ = d_vstar;
-  auto accel_ = d_accel;
-  const int nlocal_ = nlocal;
-  const bool full = neighflag == FULL;
-  const bool newton = force->newton_pair != 0;
-  const double dt = update->dt;
-  using Range = Kokkos::RangePolicy<DeviceType>;
-
-  fit(d_pair_count, inum, "pair:squeeze:pair_count");
-  auto count = d_pair_count;
-  Kokkos::parallel_for(
-      Range(0, inum), KOKKOS_LAMBDA(const int ii) {
-        const int i = ilist(ii);
-        int n = 0;
-        for (int jj = 0; jj < numneigh(i); jj++) {
-          const int j = neighbors(i, jj) & NEIGHMASK;
-          if (full && j < nlocal_ && j < i) continue;
-          double rsq = 0.0;
-          for (int d = 0; d < 3; d++) rsq += (x_(i, d) - x_(j, d)) * (x_(i, d) - x_(j, d));
-          const double reach = radius_(i) + radius_(j) + params(type_(i), type_(j)).gapcut;
-          if (rsq <= reach * reach) n++;
-        }
-        count(ii) = n;
-      });
-  int total = 0;
-  Kokkos::parallel_scan(
-      Range(0, inum),
-      KOKKOS_LAMBDA(const int ii, int &offset, const bool final) {
-        const int c = count(ii);
-        if (final) count(ii) = offset;
-        offset += c;
-      },
-      total);
-  n_ipairs = total;
-  if (d_ipairs.extent(0) < static_cast<std::size_t>(total))
-    d_ipairs = Kokkos::View<squeeze::ImplicitPair *, DeviceType>("pair:squeeze:ipairs",
-                                                                 total + total / 8 + 16);
-  auto pairs = d_ipairs;
-  Kokkos::parallel_for(
-      Range(0, inum), KOKKOS_LAMBDA(const int ii) {
-        const int i = ilist(ii);
-        int k = count(ii);
-        for (int jj = 0; jj < numneigh(i); jj++) {
-          const int j = neighbors(i, jj) & NEIGHMASK;
-          if (full && j < nlocal_ && j < i) continue;
-          double del[3], rsq = 0.0;
-          for (int d = 0; d < 3; d++) {
-            del[d] = x_(i, d) - x_(j, d);
-            rsq += del[d] * del[d];
-          }
-          const squeeze::PairParams &p = params(type_(i), type_(j));
-          const double reach = radius_(i) + radius_(j) + p.gapcut;
-          if (rsq > reach * reach) continue;
-          // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
-          const double mu = squeeze::implicit_reduced_mass(m_(i), m_(j), accel_(4 * i + 3) != 0.0,
-                                                           accel_(4 * j + 3) != 0.0);
-          squeeze::ImplicitPair &q = pairs(k++);
-          squeeze::implicit_pair<KIND, P>(q, p, del, sqrt(rsq), radius_(i), radius_(j),
-                                          &vstar_(3 * i), &vstar_(3 * j), mu, dt);
-          q.i = i;
-          q.j = j;
-          q.to_j = (newton || j < nlocal_) ? 1 : 0;
-        }
-      });
-}
-
-// The implicit pair forces into f (held components keep what their fix set) and the virial of
-// the integrator's request (global and per atom), as the CPU class's stable_step() adds them
-template <class DeviceType>
-void PairSqueezePowerlawKokkos<DeviceType>::implicit_forces_kk(int vflag)
-{
-  Pair *top = force->pair;
-  const bool vglobal = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
-  const bool vatom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
-  const bool cvatom = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
-  const bool per_atom = vatom || cvatom;
-  fit(d_fimpl, 3 * static_cast<std::size_t>(nall), "pair:squeeze:fimpl");
-  Kokkos::deep_copy(d_fimpl, 0.0);
-  if (per_atom) {
-    fit(d_vimpl, 6 * static_cast<std::size_t>(nall), "pair:squeeze:vimpl");
-    Kokkos::deep_copy(d_vimpl, 0.0);
-  }
-  auto fimpl = d_fimpl;
-  auto vimpl = d_vimpl;
-  auto pairs = d_ipairs;
-  auto x_ = x;
-  squeeze::Sums<6> vir;
-  Kokkos::parallel_reduce(
-      Kokkos::RangePolicy<DeviceType>(0, n_ipairs),
-      KOKKOS_LAMBDA(const int k, squeeze::Sums<6> &acc) {
-        const squeeze::ImplicitPair &q = pairs(k);
-        for (int d = 0; d < 3; d++) {
-          const double fc = q.force * q.e[d];
-          Kokkos::atomic_add(&fimpl(3 * q.i + d), fc);
-          if (q.to_j) Kokkos::atomic_add(&fimpl(3 * q.j + d), -fc);
-        }
-        double del[3], w6[6];
-        for (int d = 0; d < 3; d++) del[d] = x_(q.i, d) - x_(q.j, d);
-        squeeze::implicit_pair_virial(q, del, w6);
-        for (int c = 0; c < 6; c++) acc.v[c] += q.weight() * w6[c];
-        if (per_atom)
-          for (int c = 0; c < 6; c++) {
-            Kokkos::atomic_add(&vimpl(6 * q.i + c), 0.5 * w6[c]);
-            if (q.to_j) Kokkos::atomic_add(&vimpl(6 * q.j + c), 0.5 * w6[c]);
-          }
-      },
-      vir);
-  if (force->newton_pair) comm_device_array(d_fimpl.data(), 3, false);
-  auto f_ = f;
-  auto held_ = d_held;
-  Kokkos::parallel_for(
-      Kokkos::RangePolicy<DeviceType>(0, nlocal), KOKKOS_LAMBDA(const int i) {
-        for (int d = 0; d < 3; d++)
-          if (!(held_(i) & (1 << d)) || (held_(i) & 8)) f_(i, d) += fimpl(3 * i + d);
-      });
-  atomKK->modified(execution_space, F_MASK);
-  if (vglobal)
-    for (int c = 0; c < 6; c++) top->virial[c] += vir.v[c];
-  if (per_atom) {
-    // the host arrays compute stress/atom reads (the kk compute() synced its own to them)
-    auto h = Kokkos::create_mirror_view(d_vimpl);
-    Kokkos::deep_copy(h, d_vimpl);
-    for (int i = 0; i < nall; i++) {
-      if (vatom)
-        for (int c = 0; c < 6; c++) top->vatom[i][c] += h(6 * i + c);
-      if (cvatom)
-        for (int c = 0; c < 9; c++) top->cvatom[i][c] += h(6 * i + (c < 6 ? c : c - 3));
-    }
-    if (top == this && vatom) k_vatom.template modify<LMPHostType>();
-  }
-}
-
 // vreg auto in packings: the CPU class's count_partners() on the device (atomic counts, once per
 // neighbour-list build, then the shares m / z); a full list counts each pair at its own i only
 template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_partners_kk()
 {
   shares_build = neighbor->ncalls;
   const double skin = neighbor->skin;
-  fit(d_shares, nall, "pair:squeeze:partners");
+  squeeze_kk::fit(d_shares, nall, "pair:squeeze:partners");
   Kokkos::deep_copy(d_shares, 0.0);
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
   auto neighbors = k_list->d_neighbors;
@@ -813,8 +525,9 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
           if (to_j && (newton || j < nlocal_)) Kokkos::atomic_add(&z(j), 1.0);
         }
       });
-  if (newton && to_j) comm_device_array(d_shares.data(), 1, false);
-  comm_device_array(d_shares.data(), 1, true);
+  if (newton && to_j)
+    squeeze_kk::exchange_device_array<DeviceType>(this, d_shares.data(), nall, 1, false);
+  squeeze_kk::exchange_device_array<DeviceType>(this, d_shares.data(), nall, 1, true);
   auto m_ = rmass;
   Kokkos::parallel_for(
       Kokkos::RangePolicy<DeviceType>(0, nall),
@@ -823,6 +536,15 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
   auto host = Kokkos::create_mirror_view(d_shares);
   Kokkos::deep_copy(host, d_shares);
   shares.assign(host.data(), host.data() + nall);
+}
+
+// the stable mode's fix on this style's device (squeeze/powerlaw/kk/host: on the host)
+template <class DeviceType>
+FixSqueezeStable *PairSqueezePowerlawKokkos<DeviceType>::add_stable_fix()
+{
+  const char *style = std::is_same<DeviceType, LMPHostType>::value ? "SQUEEZE_STABLE/kk/host"
+                                                                   : "SQUEEZE_STABLE/kk/device";
+  return static_cast<FixSqueezeStable *>(modify->add_fix(stable_fix_id() + " all " + style, 0));
 }
 
 template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::memory_usage()

@@ -31,7 +31,6 @@ PairStyle(squeeze/powerlaw/kk/host,PairSqueezePowerlawKokkos<LMPHostType>);
 #include "pair_kokkos.h"
 
 #include "pair_squeeze_powerlaw.h"
-#include "squeeze_implicit_kokkos.h"
 
 #include <Kokkos_ScatterView.hpp>
 
@@ -76,7 +75,7 @@ struct PairSqueezePowerlawKernel {
   typename AT::t_x_array_randomread x;
   typename AT::t_v_array_randomread v;
   typename AT::t_float_1d_randomread radius;
-  typename AT::t_float_1d_randomread rmass;    // for vreg auto (atom_style sphere has rmass)
+  typename AT::t_float_1d_randomread rmass;           // for vreg auto (atom_style sphere has rmass)
   Kokkos::View<const double *, DeviceType> shares;    // vreg auto: mass shares m / z
   double dt = 0.0;
   typename AT::t_int_1d_randomread type;
@@ -230,23 +229,13 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
 
   friend void pair_virial_fdotr_compute<PairSqueezePowerlawKokkos>(PairSqueezePowerlawKokkos *);
 
-  // stable mode: the CPU class's coupled implicit step (squeeze_implicit.h) with its loops as
-  // kernels (squeeze::KokkosExec); the per-atom arrays live on the device
-  using Exec = squeeze::KokkosExec<DeviceType>;
-  Kokkos::View<double *, DeviceType> d_accel, d_vstar, d_mdt, d_usol, d_fimpl, d_vimpl;
-  Kokkos::View<int *, DeviceType> d_held, d_pair_count;
-  Kokkos::View<squeeze::ImplicitPair *, DeviceType> d_ipairs;
-  int n_ipairs;
-  squeeze::ImplicitWorkspace<Exec> d_iwork;
+  // stable mode: its fix runs on this style's device and reads the views above
+  FixSqueezeStable *add_stable_fix() override;
+  template <class> friend class FixSqueezeStableKokkos;
 
  public:
   // public: CUDA's device lambdas may not sit in protected member functions
   void count_partners_kk();
-  void stable_step(int vflag) override;
-  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs_kk();
-  void implicit_forces_kk(int vflag);
-  // a per-atom array in DeviceType's memory through the CPU class's ghost communication
-  void comm_device_array(double *data, int width, bool forward);
 };
 
 }    // namespace LAMMPS_NS

@@ -1,0 +1,301 @@
+/* ----------------------------------------------------------------------
+   squeeze-powerlaw: the Kokkos stable-mode fix (see fix_squeeze_stable_kokkos.h).
+   SPDX-License-Identifier: GPL-2.0-or-later
+------------------------------------------------------------------------- */
+
+#include "fix_squeeze_stable_kokkos.h"
+
+#include "atom_kokkos.h"
+#include "atom_masks.h"
+#include "force.h"
+#include "neigh_list_kokkos.h"
+#include "pair_squeeze_powerlaw_kokkos.h"
+#include "squeeze_dispatch.h"
+#include "squeeze_kokkos_exchange.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using squeeze::FormKind;
+using squeeze::PowKind;
+
+template <class DeviceType>
+FixSqueezeStableKokkos<DeviceType>::FixSqueezeStableKokkos(LAMMPS *lmp, int narg, char **arg) :
+    FixSqueezeStable(lmp, narg, arg)
+{
+  // ModifyKokkos syncs nothing for this fix, so that its post_force() does not mark every host
+  // array modified over the pair style's device forces; stable_step() syncs and marks what it
+  // reads and writes
+  kokkosable = 1;
+  atomKK = (AtomKokkos *) atom;
+  execution_space = ExecutionSpaceFromDevice<DeviceType>::space;
+  datamask_read = EMPTY_MASK;
+  datamask_modify = EMPTY_MASK;
+}
+
+template <class DeviceType>
+PairSqueezePowerlawKokkos<DeviceType> *FixSqueezeStableKokkos<DeviceType>::kk_pair() const
+{
+  return static_cast<PairSqueezePowerlawKokkos<DeviceType> *>(pair);
+}
+
+template <class DeviceType>
+void FixSqueezeStableKokkos<DeviceType>::exchange_device(double *data, int width, bool forward)
+{
+  squeeze_kk::exchange_device_array<DeviceType>(this, data, atom->nlocal + atom->nghost, width,
+                                                forward);
+}
+
+namespace {
+// the solver's communication: device arrays through the fix's ghost exchange, MPI sums
+template <class DeviceType> struct SqueezeKokkosComm {
+  FixSqueezeStableKokkos<DeviceType> *fix;
+  MPI_Comm world;
+  bool newton;
+  void forward(double *data, int width) { fix->exchange_device(data, width, true); }
+  void reverse(double *data, int width)
+  {
+    if (newton) fix->exchange_device(data, width, false);    // newton off: no ghost terms
+  }
+  void sum(double *data, int count)
+  {
+    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
+  }
+  void restrict_to(const double *) {}    // every atom travels (the device buffers' copies)
+};
+}    // namespace
+
+template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::stable_step(int vflag)
+{
+  auto *kp = kk_pair();
+  atomKK->sync(execution_space, X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | RMASS_MASK);
+  atomKK->sync(Host, MASK_MASK);
+  kp->take_atom_views();
+  const int nlocal = kp->nlocal, nall = kp->nall;
+  auto f = kp->f;
+  auto v = kp->v;
+  auto rmass = kp->rmass;
+  const double dt = update->dt;
+  using Range = Kokkos::RangePolicy<DeviceType>;
+
+  // held atoms (host: fix groups and masks) to the device
+  find_held_atoms();
+  squeeze_kk::fit(d_held, nlocal, "pair:squeeze:held");
+  {
+    auto mirror = Kokkos::create_mirror_view(d_held);
+    for (int i = 0; i < nlocal; i++) mirror(i) = held[i];
+    Kokkos::deep_copy(d_held, mirror);
+  }
+
+  // accelerations from everything but lubrication and held flags of the owned atoms, sent to the
+  // ghosts; an atom that nothing moves keeps its velocity
+  squeeze_kk::fit(d_accel, 4 * static_cast<std::size_t>(nall), "pair:squeeze:accel");
+  squeeze_kk::fit(d_vstar, 3 * static_cast<std::size_t>(nall), "pair:squeeze:vstar");
+  squeeze_kk::fit(d_usol, 3 * static_cast<std::size_t>(nall), "pair:squeeze:usol");
+  squeeze_kk::fit(d_mdt, 3 * static_cast<std::size_t>(nlocal), "pair:squeeze:mdt");
+  Kokkos::deep_copy(d_accel, 0.0);
+  Kokkos::deep_copy(d_usol, 0.0);
+  {
+    auto accel_ = d_accel;
+    auto held_ = d_held;
+    auto f_ = f;
+    auto m_ = rmass;
+    Kokkos::parallel_for(
+        Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
+          const bool still = held_(i) & 8;
+          for (int d = 0; d < 3; d++) accel_(4 * i + d) = still ? 0.0 : f_(i, d) / m_(i);
+          accel_(4 * i + 3) = (held_(i) & 7) == 7 ? 1.0 : 0.0;
+        });
+  }
+  exchange_device(d_accel.data(), 4, true);
+  {
+    // v*, masses per degree of freedom (0: held), the guess v(n-1/2) - v*
+    auto accel_ = d_accel;
+    auto vstar_ = d_vstar;
+    auto mdt_ = d_mdt;
+    auto usol_ = d_usol;
+    auto held_ = d_held;
+    auto v_ = v;
+    auto m_ = rmass;
+    Kokkos::parallel_for(
+        Range(0, nall), KOKKOS_LAMBDA(const int i) {
+          for (int d = 0; d < 3; d++) vstar_(3 * i + d) = v_(i, d) + dt * accel_(4 * i + d);
+        });
+    Kokkos::parallel_for(
+        Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
+          for (int d = 0; d < 3; d++) {
+            const bool h = held_(i) & (1 << d);
+            mdt_(3 * i + d) = h ? 0.0 : m_(i) / dt;
+            usol_(3 * i + d) = h ? 0.0 : -dt * accel_(4 * i + d);
+          }
+        });
+  }
+  kp->k_params.template sync<DeviceType>();
+  // (form exact: refused by the pair style's init_style())
+  squeeze::with_form<false>(kp->form_kind(), kp->power_kind(), [&](auto form, auto pow) {
+    build_implicit_pairs_kk<decltype(form)::value, decltype(pow)::value>();
+  });
+
+  SqueezeKokkosComm<DeviceType> kc{this, world, force->newton_pair != 0};
+  squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(
+      d_ipairs.data(), n_ipairs, nlocal, nall, d_mdt.data(), kc, d_iwork);
+  record_solve(solver.solve(d_usol.data(), pair->stable_settings()));
+  implicit_forces_kk(vflag);
+}
+
+// The pairs inside gapcut, in list order: a count per list entry, its prefix sum, then the pairs
+// (squeeze::implicit_pair). A full list holds a pair of owned atoms twice; the solve takes it
+// from its lower index.
+template <class DeviceType>
+template <FormKind KIND, PowKind P>
+void FixSqueezeStableKokkos<DeviceType>::build_implicit_pairs_kk()
+{
+  auto *kp = kk_pair();
+  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(kp->list);
+  auto neighbors = k_list->d_neighbors;
+  auto ilist = k_list->d_ilist;
+  auto numneigh = k_list->d_numneigh;
+  const int inum = kp->list->inum;
+  auto x_ = kp->x;
+  auto radius_ = kp->radius;
+  auto m_ = kp->rmass;
+  auto type_ = kp->type;
+  auto params = kp->k_params.template view<DeviceType>();
+  auto vstar_ = d_vstar;
+  auto accel_ = d_accel;
+  const int nlocal_ = kp->nlocal;
+  const bool full = kp->neighflag == FULL;
+  const bool newton = force->newton_pair != 0;
+  const double dt = update->dt;
+  using Range = Kokkos::RangePolicy<DeviceType>;
+
+  squeeze_kk::fit(d_pair_count, inum, "pair:squeeze:pair_count");
+  auto count = d_pair_count;
+  Kokkos::parallel_for(
+      Range(0, inum), KOKKOS_LAMBDA(const int ii) {
+        const int i = ilist(ii);
+        int n = 0;
+        for (int jj = 0; jj < numneigh(i); jj++) {
+          const int j = neighbors(i, jj) & NEIGHMASK;
+          if (full && j < nlocal_ && j < i) continue;
+          double rsq = 0.0;
+          for (int d = 0; d < 3; d++) rsq += (x_(i, d) - x_(j, d)) * (x_(i, d) - x_(j, d));
+          const double reach = radius_(i) + radius_(j) + params(type_(i), type_(j)).gapcut;
+          if (rsq <= reach * reach) n++;
+        }
+        count(ii) = n;
+      });
+  int total = 0;
+  Kokkos::parallel_scan(
+      Range(0, inum),
+      KOKKOS_LAMBDA(const int ii, int &offset, const bool final) {
+        const int c = count(ii);
+        if (final) count(ii) = offset;
+        offset += c;
+      },
+      total);
+  n_ipairs = total;
+  if (d_ipairs.extent(0) < static_cast<std::size_t>(total))
+    d_ipairs = Kokkos::View<squeeze::ImplicitPair *, DeviceType>("pair:squeeze:ipairs",
+                                                                 total + total / 8 + 16);
+  auto pairs = d_ipairs;
+  Kokkos::parallel_for(
+      Range(0, inum), KOKKOS_LAMBDA(const int ii) {
+        const int i = ilist(ii);
+        int k = count(ii);
+        for (int jj = 0; jj < numneigh(i); jj++) {
+          const int j = neighbors(i, jj) & NEIGHMASK;
+          if (full && j < nlocal_ && j < i) continue;
+          double del[3], rsq = 0.0;
+          for (int d = 0; d < 3; d++) {
+            del[d] = x_(i, d) - x_(j, d);
+            rsq += del[d] * del[d];
+          }
+          const squeeze::PairParams &p = params(type_(i), type_(j));
+          const double reach = radius_(i) + radius_(j) + p.gapcut;
+          if (rsq > reach * reach) continue;
+          // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
+          const double mu = squeeze::implicit_reduced_mass(m_(i), m_(j), accel_(4 * i + 3) != 0.0,
+                                                           accel_(4 * j + 3) != 0.0);
+          squeeze::ImplicitPair &q = pairs(k++);
+          squeeze::implicit_pair<KIND, P>(q, p, del, sqrt(rsq), radius_(i), radius_(j),
+                                          &vstar_(3 * i), &vstar_(3 * j), mu, dt);
+          q.i = i;
+          q.j = j;
+          q.to_j = (newton || j < nlocal_) ? 1 : 0;
+        }
+      });
+}
+
+// The implicit pair forces into f (held components keep what their fix set) and the virial of
+// the integrator's request (global and per atom), as the CPU class's stable_step() adds them
+template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::implicit_forces_kk(int vflag)
+{
+  auto *kp = kk_pair();
+  const int nlocal = kp->nlocal, nall = kp->nall;
+  Pair *top = force->pair;
+  const bool vglobal = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
+  const bool vatom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
+  const bool cvatom = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
+  const bool per_atom = vatom || cvatom;
+  squeeze_kk::fit(d_fimpl, 3 * static_cast<std::size_t>(nall), "pair:squeeze:fimpl");
+  Kokkos::deep_copy(d_fimpl, 0.0);
+  if (per_atom) {
+    squeeze_kk::fit(d_vimpl, 6 * static_cast<std::size_t>(nall), "pair:squeeze:vimpl");
+    Kokkos::deep_copy(d_vimpl, 0.0);
+  }
+  auto fimpl = d_fimpl;
+  auto vimpl = d_vimpl;
+  auto pairs = d_ipairs;
+  auto x_ = kp->x;
+  squeeze::Sums<6> vir;
+  Kokkos::parallel_reduce(
+      Kokkos::RangePolicy<DeviceType>(0, n_ipairs),
+      KOKKOS_LAMBDA(const int k, squeeze::Sums<6> &acc) {
+        const squeeze::ImplicitPair &q = pairs(k);
+        for (int d = 0; d < 3; d++) {
+          const double fc = q.force * q.e[d];
+          Kokkos::atomic_add(&fimpl(3 * q.i + d), fc);
+          if (q.to_j) Kokkos::atomic_add(&fimpl(3 * q.j + d), -fc);
+        }
+        double del[3], w6[6];
+        for (int d = 0; d < 3; d++) del[d] = x_(q.i, d) - x_(q.j, d);
+        squeeze::implicit_pair_virial(q, del, w6);
+        for (int c = 0; c < 6; c++) acc.v[c] += q.weight() * w6[c];
+        if (per_atom)
+          for (int c = 0; c < 6; c++) {
+            Kokkos::atomic_add(&vimpl(6 * q.i + c), 0.5 * w6[c]);
+            if (q.to_j) Kokkos::atomic_add(&vimpl(6 * q.j + c), 0.5 * w6[c]);
+          }
+      },
+      vir);
+  if (force->newton_pair) exchange_device(d_fimpl.data(), 3, false);
+  auto f_ = kp->f;
+  auto held_ = d_held;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, nlocal), KOKKOS_LAMBDA(const int i) {
+        for (int d = 0; d < 3; d++)
+          if (!(held_(i) & (1 << d)) || (held_(i) & 8)) f_(i, d) += fimpl(3 * i + d);
+      });
+  atomKK->modified(execution_space, F_MASK);
+  if (vglobal)
+    for (int c = 0; c < 6; c++) top->virial[c] += vir.v[c];
+  if (per_atom) {
+    // the host arrays compute stress/atom reads (the kk compute() synced its own to them)
+    auto h = Kokkos::create_mirror_view(d_vimpl);
+    Kokkos::deep_copy(h, d_vimpl);
+    for (int i = 0; i < nall; i++) {
+      if (vatom)
+        for (int c = 0; c < 6; c++) top->vatom[i][c] += h(6 * i + c);
+      if (cvatom)
+        for (int c = 0; c < 9; c++) top->cvatom[i][c] += h(6 * i + (c < 6 ? c : c - 3));
+    }
+    if (top == kp && vatom) kp->k_vatom.template modify<LMPHostType>();
+  }
+}
+
+namespace LAMMPS_NS {
+template class FixSqueezeStableKokkos<LMPDeviceType>;
+#ifdef LMP_KOKKOS_GPU
+template class FixSqueezeStableKokkos<LMPHostType>;
+#endif
+}    // namespace LAMMPS_NS

@@ -1,0 +1,56 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   squeeze-powerlaw: the stable mode of pair_style squeeze/powerlaw/kk: FixSqueezeStable's step
+   with its per-atom arrays in DeviceType's memory, the pairs built by a kernel
+   (squeeze::implicit_pair, as the CPU fix builds them) and the solver's loops as kernels
+   (squeeze::KokkosExec). The Kokkos pair style creates it.
+   SPDX-License-Identifier: GPL-2.0-or-later
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(SQUEEZE_STABLE/kk,FixSqueezeStableKokkos<LMPDeviceType>);
+FixStyle(SQUEEZE_STABLE/kk/device,FixSqueezeStableKokkos<LMPDeviceType>);
+FixStyle(SQUEEZE_STABLE/kk/host,FixSqueezeStableKokkos<LMPHostType>);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_SQUEEZE_STABLE_KOKKOS_H
+#define LMP_FIX_SQUEEZE_STABLE_KOKKOS_H
+
+// Kokkos first: squeeze_core.h turns SQUEEZE_FUNCTION into KOKKOS_INLINE_FUNCTION only when
+// KOKKOS_INLINE_FUNCTION is already defined.
+#include "kokkos_type.h"
+
+#include "fix_squeeze_stable.h"
+#include "squeeze_implicit_kokkos.h"
+
+namespace LAMMPS_NS {
+
+template <class DeviceType> class PairSqueezePowerlawKokkos;
+
+template <class DeviceType> class FixSqueezeStableKokkos : public FixSqueezeStable {
+ public:
+  FixSqueezeStableKokkos(class LAMMPS *, int, char **);
+
+  // a per-atom array in DeviceType's memory through the fix's (host) ghost exchange
+  void exchange_device(double *data, int width, bool forward);
+
+  // public: CUDA's device lambdas may not sit in protected member functions
+  void stable_step(int vflag) override;
+  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs_kk();
+  void implicit_forces_kk(int vflag);
+
+ private:
+  PairSqueezePowerlawKokkos<DeviceType> *kk_pair() const;
+  using Exec = squeeze::KokkosExec<DeviceType>;
+  Kokkos::View<double *, DeviceType> d_accel, d_vstar, d_mdt, d_usol, d_fimpl, d_vimpl;
+  Kokkos::View<int *, DeviceType> d_held, d_pair_count;
+  Kokkos::View<squeeze::ImplicitPair *, DeviceType> d_ipairs;
+  int n_ipairs = 0;
+  squeeze::ImplicitWorkspace<Exec> d_iwork;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
