@@ -84,9 +84,9 @@ target_compile_definitions(lammps PRIVATE SQUEEZE_LAMMPS_VERSION=${SQUEEZE_LAMMP
 include(GNUInstallDirs)
 file(GLOB _squeeze_potentials ${PROJECT_SOURCE_DIR}/potentials/*.sqz)
 install(FILES ${_squeeze_potentials} DESTINATION ${CMAKE_INSTALL_DATADIR}/lammps/potentials)
-# the pair style looks there after $LAMMPS_POTENTIALS (only its own file gets the definition, so
-# LAMMPS is not rebuilt for it)
-set_property(SOURCE ${SQUEEZE_STAGED_DIR}/src/pair_squeeze_powerlaw.cpp TARGET_DIRECTORY lammps APPEND PROPERTY
+# the pair style looks there after $LAMMPS_POTENTIALS (only the file that looks gets the
+# definition, so LAMMPS is not rebuilt for it)
+set_property(SOURCE ${SQUEEZE_STAGED_DIR}/src/pair_squeeze_powerlaw_files.cpp TARGET_DIRECTORY lammps APPEND PROPERTY
              COMPILE_DEFINITIONS SQUEEZE_INSTALLED_POTENTIALS="${CMAKE_INSTALL_FULL_DATADIR}/lammps/potentials")
 set_target_properties(lmp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -31,7 +31,8 @@ endif()
 squeeze_lammps_build_flags(${LAMMPS_BUILD_DIR} _lammps_flags)
 
 set(_sources ${_squeeze_top}/src/squeeze_plugin.cpp ${_squeeze_top}/src/pair_squeeze_powerlaw.cpp
-             ${_squeeze_top}/src/fix_squeeze_stable.cpp)
+             ${_squeeze_top}/src/pair_squeeze_powerlaw_diagnostics.cpp
+             ${_squeeze_top}/src/pair_squeeze_powerlaw_files.cpp ${_squeeze_top}/src/fix_squeeze_stable.cpp)
 if(_kokkos)
   list(APPEND _sources ${_squeeze_top}/src/KOKKOS/pair_squeeze_powerlaw_kokkos.cpp
                        ${_squeeze_top}/src/KOKKOS/fix_squeeze_stable_kokkos.cpp)

@@ -142,6 +142,7 @@ class PairSqueezePowerlaw : public Pair {
   template <squeeze::FormKind KIND> double smallest_relaxation_time();
   void report_stiffness();
   void report_diagnostics();
+  void diagnose();    // pair_squeeze_powerlaw_diagnostics.cpp
 
   // paper forms (A4, A5, B3) outside the file's c range, where f is continued
   // (squeeze::paper_form_continued): pair evaluations counted per run and in all, with the
