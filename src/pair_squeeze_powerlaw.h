@@ -16,6 +16,7 @@ PairStyle(squeeze/powerlaw,PairSqueezePowerlaw);
 
 #include "pair.h"
 #include "squeeze_coeffs.h"
+#include "squeeze_dispatch.h"
 #include "squeeze_exchange.h"
 #include "squeeze_pair.h"
 
@@ -143,6 +144,22 @@ class PairSqueezePowerlaw : public Pair {
   void report_stiffness();
   void report_diagnostics();
   void diagnose();    // pair_squeeze_powerlaw_diagnostics.cpp
+  // At a run's set-up and every check steps: tau_min = tau(form), the paper forms' evaluations
+  // outside their c range by range(form, count, cmin, cmax) (sampled here, not paid every step),
+  // and the log lines; tau and range are the style's loops (CPU or kk), form a FormTag
+  template <bool WITH_EXACT, class Tau, class Range>
+  void diagnose_by(const Tau &tau, const Range &range)
+  {
+    squeeze::with_form<WITH_EXACT>(kind, squeeze::PowKind::GENERAL, [&](auto form, auto) {
+      tau_min = tau(form);
+      if (squeeze::is_paper_form(decltype(form)::value)) {
+        double count = 0.0, cmin = INFINITY, cmax = 0.0;
+        range(form, count, cmin, cmax);
+        tally_outside_range(count, cmin, cmax);
+      }
+    });
+    report_diagnostics();
+  }
 
   // paper forms (A4, A5, B3) outside the file's c range, where f is continued
   // (squeeze::paper_form_continued): pair evaluations counted per run and in all, with the

@@ -20,20 +20,16 @@
 using namespace LAMMPS_NS;
 using squeeze::FormKind;
 
-// At a run's set-up and every check steps: tau_min, the paper forms' range count (sampled here,
-// not paid every step) and the log lines
+// At a run's set-up and every check steps, with this class's loops
 void PairSqueezePowerlaw::diagnose()
 {
-  squeeze::with_form(kind, squeeze::PowKind::GENERAL, [&](auto form, auto) {
-    constexpr FormKind KIND = decltype(form)::value;
-    tau_min = smallest_relaxation_time<KIND>();
-    if (squeeze::is_paper_form(KIND)) {
-      double count = 0.0, cmin = INFINITY, cmax = 0.0;
-      count_outside_range<KIND>(count, cmin, cmax);
-      tally_outside_range(count, cmin, cmax);
-    }
-  });
-  report_diagnostics();
+  diagnose_by<true>(
+      [&](auto form) {
+        return smallest_relaxation_time<decltype(form)::value>();
+      },
+      [&](auto form, double &count, double &cmin, double &cmax) {
+        count_outside_range<decltype(form)::value>(count, cmin, cmax);
+      });
 }
 
 /* ----------------------------------------------------------------------

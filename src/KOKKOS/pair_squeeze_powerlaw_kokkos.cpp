@@ -229,19 +229,15 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
   }
   if (vflag_fdotr) pair_virial_fdotr_compute(this);
 
-  if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) {
-    squeeze::with_form<false>(form_kind(), PowKind::GENERAL, [&](auto form, auto) {
-      constexpr FormKind KIND = decltype(form)::value;
-      tau_min = smallest_relaxation_time_kk<KIND>();
-      // paper forms outside their file's c range: sampled at these steps, not paid every step
-      if (squeeze::is_paper_form(KIND)) {
-        double count = 0.0, cmin = INFINITY, cmax = 0.0;
-        count_outside_range_kk<KIND>(count, cmin, cmax);
-        tally_outside_range(count, cmin, cmax);
-      }
-    });
-    report_diagnostics();
-  }
+  // the CPU class's diagnostics with this style's device reductions (form exact: refused)
+  if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0))
+    diagnose_by<false>(
+        [&](auto form) {
+          return smallest_relaxation_time_kk<decltype(form)::value>();
+        },
+        [&](auto form, double &count, double &cmin, double &cmax) {
+          count_outside_range_kk<decltype(form)::value>(count, cmin, cmax);
+        });
 }
 
 // Reduction functors join partial results; Kokkos 3 calls join() on volatile references,
