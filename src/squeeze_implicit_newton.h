@@ -45,8 +45,8 @@ SQUEEZE_FUNCTION void invert_block(double *B, const double *w)
 
 // the Newton iterations with guard rounds over the coupled pairs
 template <class Exec, class Comm>
-void ImplicitSolver<Exec, Comm>::solve_coupled(double *u, const ImplicitSettings &set,
-                                               ImplicitStats &st)
+inline void ImplicitSolver<Exec, Comm>::solve_coupled(double *u, const ImplicitSettings &set,
+                                                      ImplicitStats &st)
 {
   const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
   // g, the CG vectors and the blocks are read only where a pass over the solve's atoms wrote
@@ -71,8 +71,8 @@ void ImplicitSolver<Exec, Comm>::solve_coupled(double *u, const ImplicitSettings
 
 // Newton's iterations and the guard rounds from u
 template <class Exec, class Comm>
-void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitSettings &set,
-                                               ImplicitStats &st)
+inline void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitSettings &set,
+                                                      ImplicitStats &st)
 {
   const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
   const int *A = Exec::data(active);
@@ -172,7 +172,8 @@ void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitSettings
 
 // gradient of Phi at u into g (owned), pair speeds, forces and Newton slopes; the relative
 // residual |g| / (|m u / dt| + |sum of pair forces|) over the free degrees of freedom
-template <class Exec, class Comm> double ImplicitSolver<Exec, Comm>::gradient(const double *u)
+template <class Exec, class Comm>
+inline double ImplicitSolver<Exec, Comm>::gradient(const double *u)
 {
   ++passes;
   double *G = Exec::data(g);
@@ -250,7 +251,7 @@ template <class Exec, class Comm> double ImplicitSolver<Exec, Comm>::gradient(co
 
 // out = H w over the owned atoms (w needs its ghosts); returns w . out (global)
 template <class Exec, class Comm>
-double ImplicitSolver<Exec, Comm>::product(const double *w, double *out)
+inline double ImplicitSolver<Exec, Comm>::product(const double *w, double *out)
 {
   ++passes;
   const double *m = mdt, *H = Exec::data(hot);
@@ -291,7 +292,7 @@ double ImplicitSolver<Exec, Comm>::product(const double *w, double *out)
 }
 
 // 3x3 blocks of H per owned atom, inverted (held rows and columns: identity)
-template <class Exec, class Comm> void ImplicitSolver<Exec, Comm>::build_preconditioner()
+template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::build_preconditioner()
 {
   Exec::fit(block, 6 * static_cast<std::size_t>(nall));
   double *Bl = Exec::data(block);
@@ -317,8 +318,9 @@ template <class Exec, class Comm> void ImplicitSolver<Exec, Comm>::build_precond
 // out = B^-1 in with the inverted blocks, held components 0; returns the sums in.out, in.in.
 // With x: first the CG step x += alpha dx, in -= alpha din, in the same pass over the atoms.
 template <class Exec, class Comm>
-Sums<2> ImplicitSolver<Exec, Comm>::precondition(double *in, double *out, double alpha, double *x,
-                                                 const double *dx, const double *din)
+inline Sums<2> ImplicitSolver<Exec, Comm>::precondition(double *in, double *out, double alpha,
+                                                        double *x, const double *dx,
+                                                        const double *din)
 {
   const double *Bl = Exec::data(block), *m = mdt;
   const bool step = x != nullptr;
@@ -349,7 +351,7 @@ Sums<2> ImplicitSolver<Exec, Comm>::precondition(double *in, double *out, double
 
 // p = -H^-1 g by preconditioned CG to relative residual eta; returns the iterations
 template <class Exec, class Comm>
-int ImplicitSolver<Exec, Comm>::newton_direction(double eta, int max_cg)
+inline int ImplicitSolver<Exec, Comm>::newton_direction(double eta, int max_cg)
 {
   const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
   build_preconditioner();
@@ -387,8 +389,8 @@ int ImplicitSolver<Exec, Comm>::newton_direction(double eta, int max_cg)
 // those gradient(u) left; their rates along w are computed by the first call of a line
 // (fresh) and kept for its other points.
 template <class Exec, class Comm>
-void ImplicitSolver<Exec, Comm>::line_values(const double *u, const double *w, double alpha,
-                                             double &phi, double &dphi, bool fresh)
+inline void ImplicitSolver<Exec, Comm>::line_values(const double *u, const double *w, double alpha,
+                                                    double &phi, double &dphi, bool fresh)
 {
   ++passes;
   const ImplicitPair *P = pairs;
@@ -430,7 +432,8 @@ void ImplicitSolver<Exec, Comm>::line_values(const double *u, const double *w, d
 // speed crosses zero for n < 1, and its steps are then short. Where the Newton step passed the
 // minimum, secant steps on dPhi/dalpha go back. The derivative, a sum without cancellation,
 // still decides where rounding hides Phi's decrease near the solution.
-template <class Exec, class Comm> double ImplicitSolver<Exec, Comm>::line_search(const double *u)
+template <class Exec, class Comm>
+inline double ImplicitSolver<Exec, Comm>::line_search(const double *u)
 {
   // the slope at 0 is grad Phi . p (g is the gradient at u); Phi(u) only where Armijo needs it
   const double *G = Exec::data(g), *Pv = Exec::data(p);

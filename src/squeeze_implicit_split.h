@@ -3,7 +3,9 @@
    those of the coupled solve; the incidence lists and the coupled pairs' atoms.
    SPDX-License-Identifier: GPL-2.0-or-later
 
-   Included by squeeze_implicit.h (the definitions of ImplicitSolver's split members).
+   Included by squeeze_implicit.h (the definitions of ImplicitSolver's split members). They are
+   declared inline, as they were in the class: without it GCC inlines less of the split into the
+   step (1.5% more time per stable step at 0.5 tau_min, bench/in.stable-cost).
 
    Split (stiff_only, the default). Most pairs of a suspension are not stiff at the step: their
    damping rate is far below m / dt. Those are stepped explicitly, as the plain mode steps them
@@ -77,7 +79,7 @@ SQUEEZE_FUNCTION double fmax_(double a, double b)
 
 // the split, at u on entry (the last drift's speeds), with the pairs' counts
 template <class Exec, class Comm>
-void ImplicitSolver<Exec, Comm>::partition(const double *u, bool stiff_only)
+inline void ImplicitSolver<Exec, Comm>::partition(const double *u, bool stiff_only)
 {
   ImplicitPair *P = pairs;
   Exec::fit(active, static_cast<std::size_t>(npairs));    // every entry set below
@@ -185,7 +187,7 @@ void ImplicitSolver<Exec, Comm>::partition(const double *u, bool stiff_only)
 
 // the explicit pairs' loads and the list of the coupled pairs, with their incidence lists and
 // CG's pair data
-template <class Exec, class Comm> void ImplicitSolver<Exec, Comm>::collect_coupled()
+template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::collect_coupled()
 {
   ImplicitPair *P = pairs;
   int *A = Exec::data(active);
@@ -236,7 +238,7 @@ template <class Exec, class Comm> void ImplicitSolver<Exec, Comm>::collect_coupl
 
 // the incidence lists of the active pairs, and (with_pair_data) CG's packed pair data
 template <class Exec, class Comm>
-void ImplicitSolver<Exec, Comm>::build_incidence(bool with_pair_data)
+inline void ImplicitSolver<Exec, Comm>::build_incidence(bool with_pair_data)
 {
   Exec::assign(first, static_cast<std::size_t>(nall) + 1, 0);
   Exec::assign(incidence, 2 * static_cast<std::size_t>(nactive), 0);
@@ -285,7 +287,7 @@ void ImplicitSolver<Exec, Comm>::build_incidence(bool with_pair_data)
   if (with_pair_data) pack_pair_data();
 }
 
-template <class Exec, class Comm> void ImplicitSolver<Exec, Comm>::pack_pair_data()
+template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::pack_pair_data()
 {
   const int *A = Exec::data(active);
   const ImplicitPair *P = pairs;
@@ -306,7 +308,8 @@ template <class Exec, class Comm> void ImplicitSolver<Exec, Comm>::pack_pair_dat
 // the atoms of the coupled pairs, and every other atom's u; u's ghosts forwarded. Where most
 // pairs are coupled, nearly every atom is one of theirs, and the loops run over all atoms
 // (without the three communications that finding them costs).
-template <class Exec, class Comm> void ImplicitSolver<Exec, Comm>::find_coupled_atoms(double *u)
+template <class Exec, class Comm>
+inline void ImplicitSolver<Exec, Comm>::find_coupled_atoms(double *u)
 {
   uncoupled_sq = 0.0;
   all_atoms = pair_counts[1] > 0.5 * pair_counts[0];
