@@ -119,7 +119,7 @@ void FixSqueezeStable::find_held_atoms()
   const int *const mask = atom->mask;
   held.assign(nlocal, 0);
   for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & integrate_groups) || (mask[i] & move_groups)) held[i] = 8 | 7;
+    if (!(mask[i] & integrate_groups) || (mask[i] & move_groups)) held[i] = squeeze::HELD_STILL | 7;
     for (const auto &g : set_groups)
       if (mask[i] & g.first) held[i] |= g.second;
   }
@@ -222,12 +222,8 @@ void FixSqueezeStable::stable_step(int vflag)
   // accelerations from everything but lubrication (the pair's compute() added none) and held
   // flags of the owned atoms, sent to the ghosts; an atom that nothing moves keeps its velocity
   accel.resize(4 * static_cast<std::size_t>(nall));    // owned set here, ghosts by the exchange
-  for (int i = 0; i < nlocal; i++) {
-    const double m = mass_of(i);
-    const bool still = held[i] & 8;
-    for (int d = 0; d < 3; d++) accel[4 * i + d] = still ? 0.0 : f[i][d] / m;
-    accel[4 * i + 3] = (held[i] & 7) == 7 ? 1.0 : 0.0;
-  }
+  for (int i = 0; i < nlocal; i++)
+    squeeze::held_acceleration(held[i], mass_of(i), f[i], &accel[4 * i]);
   exchange(accel.data(), 4, true);
   const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
   vstar.resize(n3);
@@ -238,11 +234,8 @@ void FixSqueezeStable::stable_step(int vflag)
   usol.resize(n3);    // owned set here, ghosts by the solver's first exchange
   for (int i = 0; i < nlocal; i++) {
     const double m = mass_of(i);
-    for (int d = 0; d < 3; d++) {
-      const bool h = held[i] & (1 << d);
-      mdt[3 * i + d] = h ? 0.0 : m / dt;
-      usol[3 * i + d] = h ? 0.0 : -dt * accel[4 * i + d];
-    }
+    for (int d = 0; d < 3; d++)
+      squeeze::held_dof_start(held[i], d, m, dt, accel[4 * i + d], mdt[3 * i + d], usol[3 * i + d]);
   }
   squeeze::with_form(pair->form_kind(), pair->power_kind(), [&](auto form, auto pow) {
     build_implicit_pairs<decltype(form)::value, decltype(pow)::value>();
@@ -293,7 +286,7 @@ void FixSqueezeStable::stable_step(int vflag)
   if (force->newton_pair) exchange(fimpl.data(), 3, false);
   for (int i = 0; i < nlocal; i++)
     for (int d = 0; d < 3; d++)
-      if (!(held[i] & (1 << d)) || (held[i] & 8)) f[i][d] += fimpl[3 * i + d];
+      if (squeeze::held_takes_force(held[i], d)) f[i][d] += fimpl[3 * i + d];
 }
 
 /* ----------------------------------------------------------------------

@@ -144,6 +144,12 @@ inline double film_integral_reference(double n, double c)
 
 enum class FormKind : int { EXACT = 0, A4 = 1, A5 = 2, B3 = 3, OCTAVE = 4 };
 
+// the forms fitted by the papers, whose coefficient files cover a c range only
+SQUEEZE_FUNCTION constexpr bool is_paper_form(FormKind kind)
+{
+  return kind == FormKind::A5 || kind == FormKind::A4 || kind == FormKind::B3;
+}
+
 namespace octave {
   static constexpr int CELL_BITS = 5;    // top 5 mantissa bits pick the cell
   static constexpr int CELLS_PER_OCTAVE = 1 << CELL_BITS;
@@ -274,7 +280,7 @@ template <FormKind KIND> SQUEEZE_FUNCTION double paper_form_fit(const FilmForm &
 template <FormKind KIND> SQUEEZE_FUNCTION double film_integral(const FilmForm &form, double c)
 {
   if (KIND == FormKind::OCTAVE) return octave_table(form, c);
-  if (KIND == FormKind::A5 || KIND == FormKind::A4 || KIND == FormKind::B3) {
+  if (is_paper_form(KIND)) {
     if (c < form.c_lo || c > form.c_hi) return paper_form_continued(form, c);
     return paper_form_fit<KIND>(form, c);
   }

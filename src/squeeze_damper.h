@@ -204,6 +204,35 @@ SQUEEZE_FUNCTION void implicit_pair_settings(ImplicitPair &p, double gap, double
   }
 }
 
+// Held atoms of the stable step, per atom: bits 0-2 the force components that a fix sets, HELD_STILL
+// an atom that no integrator moves (then all of bits 0-2 too). The rules both styles apply:
+constexpr int HELD_STILL = 8;
+
+// a4[0..2]: the acceleration the other forces give (none for an atom that does not move); a4[3]:
+// 1 where every component is held (infinite mass in the pairs' reduced mass)
+SQUEEZE_FUNCTION void held_acceleration(int held, double m, const double *f, double *a4)
+{
+  const bool still = held & HELD_STILL;
+  for (int d = 0; d < 3; d++) a4[d] = still ? 0.0 : f[d] / m;
+  a4[3] = (held & 7) == 7 ? 1.0 : 0.0;
+}
+
+// component d's m / dt for the solve (0: held) and its start, the last drift's velocity minus v*
+// (-dt a, a the component's acceleration from held_acceleration)
+SQUEEZE_FUNCTION void held_dof_start(int held, int d, double m, double dt, double a, double &mdt,
+                                     double &u)
+{
+  const bool h = held & (1 << d);
+  mdt = h ? 0.0 : m / dt;
+  u = h ? 0.0 : -dt * a;
+}
+
+// whether component d takes the lubrication force (a set component keeps what its fix set)
+SQUEEZE_FUNCTION bool held_takes_force(int held, int d)
+{
+  return !(held & (1 << d)) || (held & HELD_STILL);
+}
+
 // Approach speed -(w_i - w_j) . e that the per-atom velocities w give the pair
 SQUEEZE_FUNCTION double pair_approach(const ImplicitPair &q, const double *w)
 {

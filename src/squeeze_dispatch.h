@@ -21,12 +21,6 @@ namespace squeeze {
 template <FormKind K> using FormTag = std::integral_constant<FormKind, K>;
 template <PowKind P> using PowTag = std::integral_constant<PowKind, P>;
 
-// the forms fitted by the papers, whose coefficient files cover a c range only
-inline bool is_paper_form(FormKind kind)
-{
-  return kind == FormKind::A5 || kind == FormKind::A4 || kind == FormKind::B3;
-}
-
 namespace detail {
   // `exact` runs on the host only (quadrature): device dispatchers leave it out
   template <bool WITH_EXACT> struct ExactCall {

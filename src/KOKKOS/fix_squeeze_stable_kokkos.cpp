@@ -101,9 +101,8 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::stable_step
     auto m_ = rmass;
     Kokkos::parallel_for(
         Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
-          const bool still = held_(i) & 8;
-          for (int d = 0; d < 3; d++) accel_(4 * i + d) = still ? 0.0 : f_(i, d) / m_(i);
-          accel_(4 * i + 3) = (held_(i) & 7) == 7 ? 1.0 : 0.0;
+          const double fi[3] = {f_(i, 0), f_(i, 1), f_(i, 2)};
+          squeeze::held_acceleration(held_(i), m_(i), fi, &accel_(4 * i));
         });
   }
   exchange_device(d_accel.data(), 4, true);
@@ -122,11 +121,9 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::stable_step
         });
     Kokkos::parallel_for(
         Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
-          for (int d = 0; d < 3; d++) {
-            const bool h = held_(i) & (1 << d);
-            mdt_(3 * i + d) = h ? 0.0 : m_(i) / dt;
-            usol_(3 * i + d) = h ? 0.0 : -dt * accel_(4 * i + d);
-          }
+          for (int d = 0; d < 3; d++)
+            squeeze::held_dof_start(held_(i), d, m_(i), dt, accel_(4 * i + d), mdt_(3 * i + d),
+                                    usol_(3 * i + d));
         });
   }
   kp->k_params.template sync<DeviceType>();
@@ -274,7 +271,7 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::implicit_fo
   Kokkos::parallel_for(
       Kokkos::RangePolicy<DeviceType>(0, nlocal), KOKKOS_LAMBDA(const int i) {
         for (int d = 0; d < 3; d++)
-          if (!(held_(i) & (1 << d)) || (held_(i) & 8)) f_(i, d) += fimpl(3 * i + d);
+          if (squeeze::held_takes_force(held_(i), d)) f_(i, d) += fimpl(3 * i + d);
       });
   atomKK->modified(execution_space, F_MASK);
   if (vglobal)
