@@ -665,7 +665,7 @@ double PairSqueezePowerlaw::init_one(int i, int j)
   for (int a = 1; a <= atom_ntypes; a++)
     for (int b = a; b <= atom_ntypes; b++)
       if (setflag[a][b] && squeeze::pow_kind_for(nflow[a][b]) != pow_kind)
-        pow_kind = squeeze::PowKind::GENERAL;
+        pow_kind = squeeze::PowKind::TABLE;
   vreg_auto_any = false;
   for (int a = 1; a <= atom_ntypes; a++)
     for (int b = a; b <= atom_ntypes; b++)
@@ -732,6 +732,7 @@ double PairSqueezePowerlaw::memory_usage()
 {
   double bytes = Pair::memory_usage();
   bytes += static_cast<double>(params.size()) * sizeof(squeeze::PairParams);
-  for (const auto &s : stores) bytes += static_cast<double>(s->cells.size()) * sizeof(double);
+  for (const auto &s : stores)
+    bytes += static_cast<double>(s->cells.size() + s->power.size()) * sizeof(double);
   return bytes;
 }

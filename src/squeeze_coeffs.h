@@ -346,19 +346,56 @@ inline void write_coeff_file(const std::string &path, const CoeffFile &file)
 struct FilmFormStore {
   FilmForm form;
   std::vector<double> cells;
+  std::vector<double> power;    // OCTAVE: x^n (build_power_table)
 
   FilmFormStore() = default;
-  FilmFormStore(const FilmFormStore &o) : form(o.form), cells(o.cells) { rebind(); }
-  FilmFormStore(FilmFormStore &&o) noexcept : form(o.form), cells(std::move(o.cells)) { rebind(); }
+  FilmFormStore(const FilmFormStore &o) : form(o.form), cells(o.cells), power(o.power)
+  {
+    rebind();
+  }
+  FilmFormStore(FilmFormStore &&o) noexcept
+      : form(o.form), cells(std::move(o.cells)), power(std::move(o.power))
+  {
+    rebind();
+  }
   FilmFormStore &operator=(FilmFormStore o)
   {
     form = o.form;
     cells.swap(o.cells);
+    power.swap(o.power);
     rebind();
     return *this;
   }
-  void rebind() { form.cells = cells.empty() ? nullptr : cells.data(); }
+  void rebind()
+  {
+    form.cells = cells.empty() ? nullptr : cells.data();
+    form.power = power.empty() ? nullptr : power.data();
+  }
 };
+
+// The x^n table of power_from_table (squeeze_core.h) for this n, in long double: each entry is
+// rounded to double once.
+inline void build_power_table(double n, std::vector<double> &table)
+{
+  table.assign(power::TABLE_SIZE, 0.0);
+  const long double h = 1.0L / power::CELLS;
+  for (int cell = 0; cell < power::CELLS; ++cell) {
+    const long double centre = 1.0L + (cell + 0.5L) * h;
+    // binom(n, k) mc^(n-k) (h/2)^k, term by term
+    long double coef = std::pow(centre, static_cast<long double>(n));
+    for (int k = 0; k < power::CELL_STRIDE; ++k) {
+      table[static_cast<std::size_t>(cell) * power::CELL_STRIDE + k] = static_cast<double>(coef);
+      coef *= (static_cast<long double>(n) - k) / (k + 1) * (0.5L * h) / centre;
+    }
+  }
+  for (int e = 1; e < power::EXPONENTS - 1; ++e) {
+    const double scale = static_cast<double>(
+        std::pow(std::ldexp(1.0L, e - 1023), static_cast<long double>(n)));
+    // a subnormal scale would lose digits: 0 hands x to std::pow
+    table[power::CELLS * power::CELL_STRIDE + e] =
+        (scale != 0.0 && std::fabs(scale) < 2.2250738585072014e-308) ? 0.0 : scale;
+  }
+}
 
 namespace octave {
   // near-field piece i covers v in [lo, hi): octave i/4, quarter i%4
@@ -491,6 +528,7 @@ inline FilmFormStore make_film_form(FormKind kind, const CoeffEntry &entry)
     std::copy(far, far + octave::FAR_COEFFS, store.form.far_p);
     std::copy(far + octave::FAR_COEFFS, far + 2 * octave::FAR_COEFFS, store.form.far_q);
     octave::build_cells(store.form, row, store.cells);
+    build_power_table(entry.n, store.power);
     store.rebind();
   } else if (kind != FormKind::EXACT) {
     std::copy(entry.values.begin(), entry.values.end(), store.form.coeff);

@@ -174,6 +174,7 @@ struct FilmForm {
   double b3_power = 0.0;                // 2n - 1, for B3
   // OCTAVE
   const double *cells = nullptr;    // octave::CELLS * CELL_STRIDE run-time polynomials
+  const double *power = nullptr;    // power::TABLE_SIZE: x^n for this n (PowKind::TABLE)
   double a = 0.0, b = 0.0;          // (n+3)/2, (3n-1)/2
   double far_p[octave::FAR_COEFFS] = {};
   double far_q[octave::FAR_COEFFS] = {};
@@ -321,39 +322,85 @@ SQUEEZE_FUNCTION double film_parameter(double B, double R, double s0)
   return (B / R) * (B / s0);
 }
 
-// x^n for the flow indices a scene is likely to use, chosen once per compute(): std::pow costs
-// more than the rest of a pair's force together; sqrt and products do not.
-enum class PowKind : int { GENERAL = 0, HALF = 1, ONE = 2, THREE_HALVES = 3 };
+// x^n, chosen once per compute() for the n values in use: std::pow costs more than the rest of a
+// pair's force together. HALF, ONE and THREE_HALVES are sqrt and products; TABLE is any n from
+// the per-n table below (within 4 ulp of x^n, at about a third of std::pow's cost); GENERAL is
+// std::pow, for the paper forms and `exact`, which are for comparisons.
+enum class PowKind : int { GENERAL = 0, HALF = 1, ONE = 2, THREE_HALVES = 3, TABLE = 4 };
 
-template <PowKind P> SQUEEZE_FUNCTION double power_n(double x, double n)
+/* x^n for a fixed n from a table made once per n (build_power_table, squeeze_coeffs.h).
+   For x = m 2^e, m in [1, 2): x^n = m^n (2^e)^n. (2^e)^n is one entry per biased exponent,
+   each rounded once; m^n is a degree-7 polynomial on each 1/64 of [1, 2), in the cell's local
+   coordinate t in [-1, 1), with m = mc + t h/2 (h = 1/64, mc the cell's centre):
+     m^n = mc^n (1 + t h / (2 mc))^n = sum_k binom(n, k) mc^(n-k) (h/2)^k t^k,
+   whose remainder |binom(n, 8)| (1/128)^8 is below 1e-18 of m^n for every n. The cell and t
+   come off the bits of x (t exactly), so an evaluation is a few integer operations, two loads
+   and eight multiply-adds. Zero, subnormal, infinite or negative x and results outside
+   the normal range (the exponent entry is 0 there) are left to the caller's std::pow. */
+namespace power {
+  static constexpr int CELL_BITS = 6;    // top 6 mantissa bits pick the cell
+  static constexpr int CELLS = 1 << CELL_BITS;
+  static constexpr int CELL_STRIDE = 8;    // degree 7: one 64-byte line per cell
+  static constexpr int EXPONENTS = 2048;    // one entry per biased exponent (0, 2047: unused)
+  static constexpr int TABLE_SIZE = CELLS * CELL_STRIDE + EXPONENTS;
+}    // namespace power
+
+// x^n from the table of this n; 0 where the table does not hold it (see above)
+SQUEEZE_FUNCTION double power_from_table(const double *table, double x)
+{
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const std::uint64_t exponent = bits >> 52;    // biased; >= 2048 for negative x
+  if (exponent - 1 >= power::EXPONENTS - 2) return 0.0;
+  constexpr int shift = 52 - power::CELL_BITS;
+  const std::uint64_t cell = (bits >> shift) & (power::CELLS - 1);
+  const std::uint64_t frac_bits =
+      (bits & ((std::uint64_t(1) << shift) - 1)) | 0x3FF0000000000000ull;
+  double frac;
+  std::memcpy(&frac, &frac_bits, sizeof frac);    // in [1, 1 + 1/CELLS)
+  const double t = (2.0 * power::CELLS) * (frac - 1.0) - 1.0;
+  const double *k = table + cell * power::CELL_STRIDE;
+  const double mantissa_power =
+      k[0] + t * (k[1] + t * (k[2] + t * (k[3] + t * (k[4] + t * (k[5] + t * (k[6] + t * k[7]))))));
+  return mantissa_power * table[power::CELLS * power::CELL_STRIDE + exponent];
+}
+
+template <PowKind P>
+SQUEEZE_FUNCTION double power_n(double x, double n, const double *table = nullptr)
 {
   if (P == PowKind::HALF) return std::sqrt(x);
   if (P == PowKind::ONE) return x;
   if (P == PowKind::THREE_HALVES) return x * std::sqrt(x);
+  if (P == PowKind::TABLE) {
+    const double y = power_from_table(table, x);
+    if (y != 0.0) return y;
+  }
   return std::pow(x, n);
 }
 
-// the PowKind that evaluates x^n exactly as written for this n (GENERAL: any n)
+// the PowKind that evaluates x^n exactly as written for this n (TABLE: any n)
 inline PowKind pow_kind_for(double n)
 {
   if (n == 0.5) return PowKind::HALF;
   if (n == 1.0) return PowKind::ONE;
   if (n == 1.5) return PowKind::THREE_HALVES;
-  return PowKind::GENERAL;
+  return PowKind::TABLE;
 }
 
 // V^n B^(n+3) / s0^(2n+1), written as (V w / s0)^n w B^2 with w = B / s0 so that SI inputs for
 // micron particles (B^(n+3) ~ 1e-36, s0^(2n+1) ~ 1e-63) stay in range, with one power.
 // Below vreg the speed law is linear, matched at vreg: V^n -> V vreg^(n-1), so that the damping
 // dF/dV stays finite as V -> 0 for n < 1 (vreg = 0: the plain power law). P must match n.
+// power_table: that of n (FilmForm::power), read for P = TABLE only.
 template <PowKind P = PowKind::GENERAL>
-SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, double B, double s0)
+SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, double B, double s0,
+                                         const double *power_table = nullptr)
 {
   const double inv_s0 = 1.0 / s0;
   const double w = B * inv_s0;
   const bool linear = speed < vreg;
   const double v_law = linear ? vreg : speed;
-  double g = power_n<P>(v_law * w * inv_s0, n) * w * (B * B);
+  double g = power_n<P>(v_law * w * inv_s0, n, power_table) * w * (B * B);
   if (!(g < INFINITY) || (g == 0.0 && speed > 0.0)) {
     // over- or underflow of an intermediate: the same product in logarithms
     g = std::exp(n * (std::log(v_law) + std::log(w) - std::log(s0)) + std::log(w) +
@@ -366,9 +413,10 @@ SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, do
 // prefactor = force_prefactor(K, n), f = f(n, c) with c = film_parameter(B, R, s0)
 template <PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, double vreg,
-                                      double n, double B, double s0)
+                                      double n, double B, double s0,
+                                      const double *power_table = nullptr)
 {
-  return prefactor * f * geometric_factor<P>(speed, vreg, n, B, s0);
+  return prefactor * f * geometric_factor<P>(speed, vreg, n, B, s0, power_table);
 }
 
 /* ----------------------------------------------------------------------

@@ -5,8 +5,8 @@
    A loop over pairs is compiled for one form and one power (squeeze_core.h: FormKind, PowKind),
    so that neither is a branch per pair. with_form() turns the run's form and power into types
    and calls the loop's caller with them; every style dispatches through it and nowhere else.
-   x^n is specialised (sqrt, identity, x sqrt x) for the default form OCTAVE only: the paper forms
-   and `exact` are for comparisons and take the general pow.
+   x^n is specialised (sqrt, identity, x sqrt x, or the per-n table for any other n) for the
+   default form OCTAVE only: the paper forms and `exact` are for comparisons and take std::pow.
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_DISPATCH_H
@@ -35,7 +35,7 @@ namespace detail {
 }    // namespace detail
 
 // f(FormTag<form>(), PowTag<pow>()) for the run's form and power (pow: that of every type pair's
-// n, GENERAL where they differ). WITH_EXACT false: nothing is called for `exact`.
+// n, TABLE where they differ). WITH_EXACT false: nothing is called for `exact`.
 template <bool WITH_EXACT = true, class F> void with_form(FormKind form, PowKind pow, F &&f)
 {
   switch (form) {
@@ -48,7 +48,8 @@ template <bool WITH_EXACT = true, class F> void with_form(FormKind form, PowKind
         case PowKind::THREE_HALVES:
           return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::THREE_HALVES>());
         case PowKind::GENERAL:
-          return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::GENERAL>());
+        case PowKind::TABLE:
+          return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::TABLE>());
       }
       return;
     case FormKind::A5:

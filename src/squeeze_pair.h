@@ -110,7 +110,7 @@ SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, d
   geo.c = (B * inv_s0) * (B / R);
   const double f = pair_film_integral<KIND>(p.form, geo.c);
   const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
-  double F = squeeze_force<P>(p.prefactor, f, speed, p.vreg, p.n, B, s0);
+  double F = squeeze_force<P>(p.prefactor, f, speed, p.vreg, p.n, B, s0, p.form.power);
   geo.capped = 0;
   if (p.vreg_auto && stop_rate > 0.0 && F > stop_rate * speed) {
     F = stop_rate * speed;
@@ -206,7 +206,7 @@ SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, d
   // c as pair_force() has it, 1 / s0 shared with geometric_factor()
   const double inv_s0 = 1.0 / s0;
   const double f = pair_film_integral<KIND>(p.form, (B * inv_s0) * (B / R));
-  return squeeze_force<P>(p.prefactor, f, 1.0, 0.0, p.n, B, s0);
+  return squeeze_force<P>(p.prefactor, f, 1.0, 0.0, p.n, B, s0, p.form.power);
 }
 
 // Stable mode: the reduced mass that scales a pair's guard and Newton cap; a held atom (infinite

@@ -17,6 +17,7 @@ __global__ void pair_forces(const squeeze::PairParams *p, const double *r, doubl
   out[i] += squeeze::pair_fpair<FormKind::OCTAVE, PowKind::HALF>(*p, r[i], 1.0, 0.8, -0.1 * r[i], 2.0);
   out[i] += squeeze::pair_fpair<FormKind::A5, PowKind::ONE>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
   out[i] += squeeze::pair_fpair<FormKind::A4, PowKind::THREE_HALVES>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
+  out[i] += squeeze::pair_fpair<FormKind::OCTAVE, PowKind::TABLE>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
   out[i] += squeeze::pair_fpair<FormKind::B3, PowKind::GENERAL>(*p, r[i], 1.0, 0.8, -0.1 * r[i]);
   squeeze::PairGeometry geo;
   const squeeze::DamperLaw law =

@@ -76,3 +76,60 @@ TEST(Force, LowSpeedLawIsLinearAndContinuous)
   // vreg = 0: the plain power law
   EXPECT_LE(rel_err(geometric_factor(0.25 * vreg, 0.0, n, B, s0), at * std::pow(0.25, n)), 1e-15);
 }
+
+// x^n from the per-n table (PowKind::TABLE, the default form's x^n for n other than 0.5, 1, 1.5)
+// against x^n in long double: within 1e-15 relative wherever the loop can meet it. x = V B / s0^2
+// spans speeds 1e-12..1e6 and gaps 1e-9 R..R (1e-12..1e24 for R = 1); tested on 1e-300..1e300,
+// with the cell edges, powers of two and the values left to std::pow.
+TEST(Force, TablePowerMatchesPowToOneUlpScale)
+{
+  std::vector<double> table;
+  for (double n : {0.0, 0.1, 0.35, 1.0 / 3.0, 0.5, 0.77, 1.0, 1.2, 1.5, 1.9, 2.0, 3.0}) {
+    build_power_table(n, table);
+    double worst = 0.0;
+    auto check = [&](double x) {
+      const long double ref = std::pow(static_cast<long double>(x), static_cast<long double>(n));
+      // x^n outside the double's normal range: infinity or std::pow's, checked below
+      if (!(ref >= std::numeric_limits<double>::min() && ref <= std::numeric_limits<double>::max()))
+        return;
+      const double y = power_n<PowKind::TABLE>(x, n, table.data());
+      const double err = static_cast<double>(std::fabs((y - ref) / ref));
+      if (err > worst) worst = err;
+    };
+    for (int k = 0; k <= 20000; ++k) check(std::pow(10.0, -300.0 + 600.0 * k / 20000.0));
+    for (int k = 0; k <= 4 * power::CELLS; ++k) {
+      const double m = 1.0 + k / (4.0 * power::CELLS);    // cell edges and quarter points
+      for (int e : {-1022, -40, -1, 0, 1, 40, 1000}) {
+        check(std::ldexp(m, e));
+        check(std::nextafter(std::ldexp(m, e), 0.0));
+      }
+    }
+    EXPECT_LE(worst, 1e-15) << "n=" << n;
+    // what the table does not hold is std::pow's: zero, subnormals, infinity
+    for (double x : {0.0, 4.9e-324, 1e-310, static_cast<double>(INFINITY)})
+      EXPECT_EQ(power_n<PowKind::TABLE>(x, n, table.data()), std::pow(x, n)) << "n=" << n << " x=" << x;
+  }
+  // a result below the normal range is std::pow's too (not a subnormal product of the table's)
+  build_power_table(2.5, table);
+  EXPECT_EQ(power_n<PowKind::TABLE>(1e-200, 2.5, table.data()), std::pow(1e-200, 2.5));
+  EXPECT_EQ(power_n<PowKind::TABLE>(1e300, 2.5, table.data()), INFINITY);
+}
+
+// the force of the default form with the table's x^n is std::pow's to 1e-15, overflow guard
+// included (SI micron particles: the product in logarithms)
+TEST(Force, TablePowerForceMatchesPowForce)
+{
+  std::vector<double> table;
+  for (double n : {0.35, 0.8, 1.25, 2.2}) {
+    build_power_table(n, table);
+    const double K = 0.7, B = 1.1, prefactor = force_prefactor(K, n);
+    for (double V : {1e-12, 1e-6, 0.3, 1e6})
+      for (double s0 : {1e-9, 1e-5, 1e-2, 0.6}) {
+        const double want = squeeze_force<PowKind::GENERAL>(prefactor, 0.1, V, 0.0, n, B, s0);
+        const double got = squeeze_force<PowKind::TABLE>(prefactor, 0.1, V, 0.0, n, B, s0, table.data());
+        EXPECT_LE(rel_err(got, want), 1e-15) << "n=" << n << " V=" << V << " s0=" << s0;
+      }
+    const double si = geometric_factor<PowKind::TABLE>(1e-3, 0.0, n, 1e-6, 1e-15, table.data());
+    EXPECT_LE(rel_err(si, geometric_factor(1e-3, 0.0, n, 1e-6, 1e-15)), 1e-13) << "n=" << n;
+  }
+}

@@ -106,15 +106,14 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
   Kokkos::deep_copy(d_maxrad, m_maxrad);
 }
 
-// The device copy of one OCTAVE table (one per n in use), made on first use after init_style.
+// The device copy of one per-n table (OCTAVE cells, x^n), made on first use after init_style.
 template <class DeviceType>
-const double *PairSqueezePowerlawKokkos<DeviceType>::device_table(const double *host_cells)
+const double *PairSqueezePowerlawKokkos<DeviceType>::device_table(const double *host_cells,
+                                                                  std::size_t size)
 {
   if (!host_cells) return nullptr;    // A4, A5, B3: coefficients only
   for (const auto &entry : d_cells)
     if (entry.first == host_cells) return entry.second.data();
-  const std::size_t size =
-      static_cast<std::size_t>(squeeze::octave::CELLS) * squeeze::octave::CELL_STRIDE;
   Kokkos::View<double *, DeviceType> table("pair:squeeze:cells", size);
   Kokkos::View<const double *, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> host(
       host_cells, size);
@@ -129,7 +128,9 @@ template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::init_o
 {
   const double cut = PairSqueezePowerlaw::init_one(i, j);
   squeeze::PairParams p = pair_params(i, j);
-  p.form.cells = device_table(p.form.cells);
+  p.form.cells = device_table(
+      p.form.cells, static_cast<std::size_t>(squeeze::octave::CELLS) * squeeze::octave::CELL_STRIDE);
+  p.form.power = device_table(p.form.power, squeeze::power::TABLE_SIZE);
   k_params.h_view(i, j) = p;
   k_params.h_view(j, i) = p;
   k_params.template modify<LMPHostType>();

@@ -204,8 +204,9 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   DAT::tdual_virial_array k_vatom;
   typename AT::t_virial_array d_vatom;
 
-  SqueezeParamsDual<DeviceType> k_params;    // per type pair, form.cells re-pointed at d_cells
-  // device copies of the OCTAVE tables, keyed by the host table they copy (one per n in use)
+  // per type pair, form.cells and form.power re-pointed at d_cells
+  SqueezeParamsDual<DeviceType> k_params;
+  // device copies of the per-n tables (OCTAVE cells, x^n), keyed by the host table they copy (one per n in use)
   std::vector<std::pair<const double *, Kokkos::View<double *, DeviceType>>> d_cells;
   Kokkos::View<double *, DeviceType> d_maxrad;
   Kokkos::View<double *, DeviceType> d_shares;    // vreg auto: the CPU class's shares
@@ -214,7 +215,7 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   int nlocal, nall;
 
   void take_atom_views();
-  const double *device_table(const double *host_cells);
+  const double *device_table(const double *host_cells, std::size_t size);
   void check_radii_on_device();
   // the stiffness diagnostic of the CPU class, as a device reduction over the same pair_force()
   template <squeeze::FormKind KIND> double smallest_relaxation_time_kk();
