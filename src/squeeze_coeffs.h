@@ -391,7 +391,7 @@ inline void build_power_table(double n, std::vector<double> &table)
   for (int e = 1; e < power::EXPONENTS - 1; ++e) {
     const double scale = static_cast<double>(
         std::pow(std::ldexp(1.0L, e - 1023), static_cast<long double>(n)));
-    // a subnormal scale would lose digits: 0 hands x to std::pow
+    // a subnormal scale would lose digits: 0, not held
     table[power::CELLS * power::CELL_STRIDE + e] =
         (scale != 0.0 && std::fabs(scale) < 2.2250738585072014e-308) ? 0.0 : scale;
   }

@@ -211,6 +211,17 @@ SQUEEZE_FUNCTION double octave_far_field(const FilmForm &form, double c)
   return std::exp(form.a * log_u) * (p + q * l_b);
 }
 
+// k[0] + k[1] t + ... + k[7] t^7 by Estrin's scheme: three levels of multiply-adds instead of
+// Horner's seven, so that the chain from a pair's positions to its force is shorter and more
+// pairs are in flight at once; as accurate as Horner for |t| <= 1 and coefficients that fall off
+// as the tables' do.
+SQUEEZE_FUNCTION double estrin7(const double *k, double t)
+{
+  const double t2 = t * t, t4 = t2 * t2;
+  return ((k[0] + k[1] * t) + t2 * (k[2] + k[3] * t)) +
+      t4 * ((k[4] + k[5] * t) + t2 * (k[6] + k[7] * t));
+}
+
 SQUEEZE_FUNCTION double octave_table(const FilmForm &form, double c)
 {
   const double v = 1.0 + c;
@@ -227,9 +238,7 @@ SQUEEZE_FUNCTION double octave_table(const FilmForm &form, double c)
   double frac;
   std::memcpy(&frac, &frac_bits, sizeof frac);    // in [1, 1 + 1/CELLS_PER_OCTAVE)
   const double t = (2.0 * octave::CELLS_PER_OCTAVE) * (frac - 1.0) - 1.0;
-  const double *k = form.cells + cell * octave::CELL_STRIDE;
-  return k[0] +
-      t * (k[1] + t * (k[2] + t * (k[3] + t * (k[4] + t * (k[5] + t * (k[6] + t * k[7]))))));
+  return estrin7(form.cells + cell * octave::CELL_STRIDE, t);
 }
 
 SQUEEZE_FUNCTION double paper_a5(const double *A, double c)
@@ -336,7 +345,7 @@ enum class PowKind : int { GENERAL = 0, HALF = 1, ONE = 2, THREE_HALVES = 3, TAB
    whose remainder |binom(n, 8)| (1/128)^8 is below 1e-18 of m^n for every n. The cell and t
    come off the bits of x (t exactly), so an evaluation is a few integer operations, two loads
    and eight multiply-adds. Zero, subnormal, infinite or negative x and results outside
-   the normal range (the exponent entry is 0 there) are left to the caller's std::pow. */
+   the normal range (the exponent entry is 0 there) give 0: not held. */
 namespace power {
   static constexpr int CELL_BITS = 6;    // top 6 mantissa bits pick the cell
   static constexpr int CELLS = 1 << CELL_BITS;
@@ -359,22 +368,20 @@ SQUEEZE_FUNCTION double power_from_table(const double *table, double x)
   double frac;
   std::memcpy(&frac, &frac_bits, sizeof frac);    // in [1, 1 + 1/CELLS)
   const double t = (2.0 * power::CELLS) * (frac - 1.0) - 1.0;
-  const double *k = table + cell * power::CELL_STRIDE;
-  const double mantissa_power =
-      k[0] + t * (k[1] + t * (k[2] + t * (k[3] + t * (k[4] + t * (k[5] + t * (k[6] + t * k[7]))))));
-  return mantissa_power * table[power::CELLS * power::CELL_STRIDE + exponent];
+  return estrin7(table + cell * power::CELL_STRIDE, t) *
+      table[power::CELLS * power::CELL_STRIDE + exponent];
 }
 
+// x^n for x > 0. TABLE: 0 where the table does not hold x^n, which geometric_factor() takes as
+// an underflow and evaluates in logarithms (a branch to std::pow here would cost the loop 1 ns
+// per pair in register spills).
 template <PowKind P>
 SQUEEZE_FUNCTION double power_n(double x, double n, const double *table = nullptr)
 {
   if (P == PowKind::HALF) return std::sqrt(x);
   if (P == PowKind::ONE) return x;
   if (P == PowKind::THREE_HALVES) return x * std::sqrt(x);
-  if (P == PowKind::TABLE) {
-    const double y = power_from_table(table, x);
-    if (y != 0.0) return y;
-  }
+  if (P == PowKind::TABLE) return power_from_table(table, x);
   return std::pow(x, n);
 }
 

@@ -109,14 +109,15 @@ SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, d
   const double inv_s0 = 1.0 / s0;
   geo.c = (B * inv_s0) * (B / R);
   const double f = pair_film_integral<KIND>(p.form, geo.c);
-  const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
+  const double speed = std::fabs(geo.vn);
   double F = squeeze_force<P>(p.prefactor, f, speed, p.vreg, p.n, B, s0, p.form.power);
   geo.capped = 0;
   if (p.vreg_auto && stop_rate > 0.0 && F > stop_rate * speed) {
     F = stop_rate * speed;
     geo.capped = 1;
   }
-  return geo.vn > 0.0 ? F : -F;
+  // the sign without a branch: approach and separation alternate at random from pair to pair
+  return std::copysign(F, geo.vn);
 }
 
 // fpair such that the force on i is fpair * (x_i - x_j): the plain force

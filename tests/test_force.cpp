@@ -89,8 +89,11 @@ TEST(Force, TablePowerMatchesPowToOneUlpScale)
     double worst = 0.0;
     auto check = [&](double x) {
       const long double ref = std::pow(static_cast<long double>(x), static_cast<long double>(n));
-      // x^n outside the double's normal range: infinity or std::pow's, checked below
-      if (!(ref >= std::numeric_limits<double>::min() && ref <= std::numeric_limits<double>::max()))
+      // subnormal x, or x^n outside the double's normal range: not held, checked below
+      // (x^n within 2^n of the smallest normal: the exponent entry alone may be subnormal)
+      const double smallest = 8.0 * std::numeric_limits<double>::min();
+      if (x < std::numeric_limits<double>::min() ||
+          !(ref >= smallest && ref <= std::numeric_limits<double>::max()))
         return;
       const double y = power_n<PowKind::TABLE>(x, n, table.data());
       const double err = static_cast<double>(std::fabs((y - ref) / ref));
@@ -105,18 +108,18 @@ TEST(Force, TablePowerMatchesPowToOneUlpScale)
       }
     }
     EXPECT_LE(worst, 1e-15) << "n=" << n;
-    // what the table does not hold is std::pow's: zero, subnormals, infinity
+    // what the table does not hold comes back as 0: zero, subnormals, infinity
     for (double x : {0.0, 4.9e-324, 1e-310, static_cast<double>(INFINITY)})
-      EXPECT_EQ(power_n<PowKind::TABLE>(x, n, table.data()), std::pow(x, n)) << "n=" << n << " x=" << x;
+      EXPECT_EQ(power_n<PowKind::TABLE>(x, n, table.data()), 0.0) << "n=" << n << " x=" << x;
   }
-  // a result below the normal range is std::pow's too (not a subnormal product of the table's)
+  // so does a result below the normal range, not a subnormal product of the table's
   build_power_table(2.5, table);
-  EXPECT_EQ(power_n<PowKind::TABLE>(1e-200, 2.5, table.data()), std::pow(1e-200, 2.5));
+  EXPECT_EQ(power_n<PowKind::TABLE>(1e-200, 2.5, table.data()), 0.0);
   EXPECT_EQ(power_n<PowKind::TABLE>(1e300, 2.5, table.data()), INFINITY);
 }
 
 // the force of the default form with the table's x^n is std::pow's to 1e-15, overflow guard
-// included (SI micron particles: the product in logarithms)
+// included (SI micron particles and beyond: the product in logarithms)
 TEST(Force, TablePowerForceMatchesPowForce)
 {
   std::vector<double> table;
@@ -129,7 +132,15 @@ TEST(Force, TablePowerForceMatchesPowForce)
         const double got = squeeze_force<PowKind::TABLE>(prefactor, 0.1, V, 0.0, n, B, s0, table.data());
         EXPECT_LE(rel_err(got, want), 1e-15) << "n=" << n << " V=" << V << " s0=" << s0;
       }
-    const double si = geometric_factor<PowKind::TABLE>(1e-3, 0.0, n, 1e-6, 1e-15, table.data());
-    EXPECT_LE(rel_err(si, geometric_factor(1e-3, 0.0, n, 1e-6, 1e-15)), 1e-13) << "n=" << n;
+    // where x = V B / s0^2 is not held (it under- or overflows): the product in logarithms
+    const double cases[3][3] = {{1e-3, 1e-6, 1e-15}, {1e200, 1e-10, 1e-100}, {1e-200, 1e10, 1e100}};
+    for (const auto &vbs : cases) {
+      const double V = vbs[0], Bc = vbs[1], s0 = vbs[2];
+      const double logs =
+          std::exp(n * std::log(V) + (n + 3) * std::log(Bc) - (2 * n + 1) * std::log(s0));
+      if (!(logs > 0.0 && logs < INFINITY)) continue;    // the result itself is out of range
+      const double at = geometric_factor<PowKind::TABLE>(V, 0.0, n, Bc, s0, table.data());
+      EXPECT_LE(rel_err(at, logs), 1e-12) << "n=" << n << " V=" << V;
+    }
   }
 }
