@@ -2,7 +2,8 @@
 # Pair time per neighbour pair per step on one lattice scene (bench/in.pair-bench), where every
 # style computes the same pairs: squeeze/powerlaw for n = 0.35, 0.5, 1 and 1.5 (default form;
 # 0.35 takes the general x^n) against gran/hooke in contact and lubricate, and lj/cut as the
-# machine's reference for what Kokkos threads give; CPU style and kk with 1 and 2 threads.
+# machine's reference for what Kokkos threads give; CPU style and kk with 1 and 2 threads. The
+# "dilute" rows are another scene (about half the listed pairs inside gapcut): per listed pair.
 #   bash bench/pair-bench.sh [LMP] [cells] [steps] [repeats]   (defaults: build/lmp 24 300 3)
 # Every run is repeated `repeats` times, interleaved with the others; the median counts.
 # Goals (issue 22): squeeze/powerlaw <= 0.6x gran/hooke per pair for every n; kk 2 threads
@@ -29,6 +30,8 @@ styles=(
   "gran/hooke (in contact)|-var style hooke"
   "lubricate (squeeze term)|-var style lubricate"
   "lj/cut|-var style lj"
+  "dilute: squeeze n=0.35|-var style squeeze -var scene dilute -var n 0.35"
+  "dilute: squeeze n=0.5|-var style squeeze -var scene dilute -var n 0.5"
 )
 modes=("" "-k on t 1 -sf kk" "-k on t 2 -sf kk")
 kokkos=0
@@ -76,7 +79,11 @@ fi
 for s in "${!styles[@]}"; do
   label=${styles[$s]%%|*}
   cpu=$(ns "$(echo "${times[$s,0]}" | median)" "${pairs[$s]}")
-  line=$(printf "  %-26s %9s %8.2fx" "$label" "$cpu" "$(awk -v a="$cpu" -v b="$hooke" 'BEGIN {print a / b}')")
+  if [[ $label == dilute* ]]; then
+    line=$(printf "  %-26s %9s %9s" "$label" "$cpu" "-")
+  else
+    line=$(printf "  %-26s %9s %8.2fx" "$label" "$cpu" "$(awk -v a="$cpu" -v b="$hooke" 'BEGIN {print a / b}')")
+  fi
   if [ "$kokkos" = 1 ]; then
     if [ "${is_kk[$s,1]}" = 1 ]; then
       t1=$(ns "$(echo "${times[$s,1]}" | median)" "${pairs[$s]}")
