@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# Lubrication-dominated shear: where `stable yes` is meant to pay. A dense suspension as in the
+# LAMMPS-based literature (lubrication floor smin = 1e-3 of the diameter-1 scale, St = 0.01, stiff
+# elastic contacts): 216 polydisperse frictionless spheres (examples/suspension-shear, phi 0.40,
+# started at rest), rate 1, density 0.04, Hooke kn 1e4 without damping, gapcut 0.25, strain
+# 1 + 2, one MPI rank, for n = 0.5, 1 and 1.5. Per n:
+#   stable    `stable yes` at dt = 5e-4 (5 steps per contact of the smallest pair), stable_tol 1e-6
+#   plain     the plain mode at 0.5x the smallest tau_min the stable run sampled (every 50 steps)
+#   reference the plain mode at 0.2x that tau_min (the converged stress)
+# Prints wall time, the mean shear stress over the last strain 2 with the standard error of its
+# 8 block means, the stress differences to the reference, the wall ratio plain / stable, CG
+# iterations per solve and the largest overlap; writes doc/lub-shear-bench.{csv,png} (stress
+# error against wall time). Prints figures; not a timed test. Issue 21's goals are printed last.
+#   bash bench/lub-shear-bench.sh [LMP] [ns]     (defaults: build/lmp, "0.5 1 1.5")
+# STRAIN="0.1 0.2" shortens the run (pre-shear and averaged strain) to try the script.
+# SPDX-License-Identifier: GPL-2.0-or-later
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+lmp=$(readlink -f "${1:-build/lmp}")
+ns=${2:-"0.5 1 1.5"}
+read -r strain_pre strain_avg <<< "${STRAIN:-1 2}"
+deck=$root/examples/suspension-shear
+work=$root/build/lub-shear-bench
+mkdir -p "$work" && cd "$work"
+export LAMMPS_POTENTIALS=$root/potentials OMP_NUM_THREADS=1
+csv=$root/doc/lub-shear-bench.csv
+"$lmp" -in "$deck/in.shear-pack" -log none -screen none -var cells 6 -var phi 0.40 -var out pack.data
+
+# smin, vreg (as a fraction of rate x diameter) per n: for n = 1.5 smin 1e-3 puts tau_min near
+# 3e-7, where the plain mode is out of reach; its row uses smin 1e-2
+settings() { case $1 in 0.5) echo "0.001 0.001";; 1) echo "0.001 0.1";; 1.5) echo "0.01 0.1";; esac; }
+
+run() {    # tag n dt stable -> prints "wall stress stderr tau_min_min cg overlap unconverged"
+  local tag=$1 n=$2 dt=$3 stable=$4 smin vreg t0 wall
+  read -r smin vreg <<< "$(settings "$n")"
+  t0=$(date +%s.%N)
+  "$lmp" -in "$deck/in.suspension-shear" -log log.$tag -screen none -echo none -var data pack.data \
+    -var n "$n" -var rate 1 -var rho 0.04 -var smin "$smin" -var vreg_strain "$vreg" -var dt_strain "$dt" \
+    -var stable "$stable" -var stable_tol 1e-6 -var strain_pre $strain_pre -var strain_avg $strain_avg -var blocks 8 \
+    -var thermo_every 50 -var dumps 16 -var tag "$tag"
+  wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+  local stress err taumin cg ov unconv
+  stress=$(awk '/^RESULT/ { print $9 }' log.$tag)
+  err=$(grep -v '^#' $tag.blocks | awk '{ v[++k] = $2; m += $2 } END { m /= k; for (i = 1; i <= k; i++) q += (v[i] - m)^2
+    printf "%.3g", sqrt(q / (k - 1) / k) }')
+  # thermo rows: step sxy phi tau_min
+  taumin=$(awk '/^ *Step / { on = 1; next } /^Loop time/ { on = 0 } on && NF == 4 && $4 + 0 > 0 { if (m == "" || $4 < m) m = $4 } END { print m }' log.$tag)
+  cg=$(grep -o "CG iterations [0-9.e+-]* per solve" log.$tag | awk '{ s += $3; k++ } END { printf "%.0f", k ? s / k : 0 }')
+  unconv=$(grep -o "[0-9]* not converged" log.$tag | awk '{ s += $1 } END { print s + 0 }')
+  ov=$(awk -f "$deck/overlap.awk" $tag.snap.dump | awk '{ print $1 }')
+  echo "$wall $stress $err $taumin $cg $ov $unconv"
+}
+
+echo "n,run,dt,dt_over_tau_min,wall_s,stress,stderr,diff_to_reference,cg_per_solve,overlap,unconverged" > "$csv"
+summary=()
+for n in $ns; do
+  read -r w_s s_s e_s tau cg_s ov_s un_s <<< "$(run stable.$n "$n" 5e-4 yes)"
+  dt_p=$(awk -v t="$tau" 'BEGIN { printf "%.4g", 0.5 * t }')
+  dt_r=$(awk -v t="$tau" 'BEGIN { printf "%.4g", 0.2 * t }')
+  read -r w_p s_p e_p _ _ ov_p _ <<< "$(run plain.$n "$n" "$dt_p" no)"
+  read -r w_r s_r e_r _ _ ov_r _ <<< "$(run reference.$n "$n" "$dt_r" no)"
+  diff() { awk -v a="$1" -v b="$s_r" 'BEGIN { printf "%+.2f%%", 100 * (a - b) / b }'; }
+  for row in "stable 5e-4 $w_s $s_s $e_s $cg_s $ov_s $un_s" "plain $dt_p $w_p $s_p $e_p - $ov_p 0" \
+             "reference $dt_r $w_r $s_r $e_r - $ov_r 0"; do
+    set -- $row
+    echo "$n,$1,$2,$(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.3g", d / t }'),$3,$4,$5,$(diff "$4"),$6,$7,$8" >> "$csv"
+  done
+  summary+=("$(printf "  %-4s %-9.3g %-20s %8s %8s %8s %7s  %-17s %-17s %-8s %5s %8s" "$n" "$tau" \
+    "$(awk -v t="$tau" 'BEGIN { printf "%.0f", 5e-4 / t }')" \
+    "$w_r" "$w_p" "$w_s" "$(awk -v a="$w_p" -v b="$w_s" 'BEGIN { printf "%.1fx", a / b }')" \
+    "$(printf "%.4g" "$s_p") ($(diff "$s_p"))" "$(printf "%.4g" "$s_s") ($(diff "$s_s"))" "+-$(awk -v e="$e_r" -v s="$s_r" 'BEGIN { printf "%.2f%%", 100 * e / s }')" \
+    "$cg_s" "$(awk -v a="$ov_s" -v b="$ov_p" 'BEGIN { printf "%.2f%%", 100 * (a > b ? a : b) }')")")
+done
+
+echo "lub-shear-bench: $(basename "$lmp"), 216 spheres, phi 0.40, rate 1, St 0.01, strain $strain_pre + $strain_avg, one rank, $(nproc --all) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+printf "  %-4s %-9s %-20s %8s %8s %8s %7s  %-17s %-17s %-8s %5s %8s\n" n tau_min "stable dt / tau_min" "ref [s]" "plain" stable "ratio" \
+  "plain stress" "stable stress" "ref err" "CG" "overlap"
+printf "%s\n" "${summary[@]}"
+echo "  (stress: mean sigma_xy over strain $strain_avg and its difference to the reference at 0.2 tau_min;"
+echo "   ref err: standard error of the reference's 8 block means; CG: iterations per solve)"
+echo "  goals (issue 21): ratio >= 10x for every n with the stable stress within 1% (or the error"
+echo "  bar); CG < 100 per solve; no solve unconverged ($(awk -F, '$2 == "stable" { s += $11 } END { print s + 0 }' "$csv") here)"
+
+awk -F, 'NR > 1 { d = $8; sub("%", "", d); d = (d < 0 ? -d : d) / 100; if (d < 1e-6) d = 1e-6
+  print $1, $2, $5, d > ("err_" $1 ".dat") }' "$csv"
+if command -v gnuplot > /dev/null; then
+  gnuplot <<GP
+set terminal pngcairo size 820,560 noenhanced
+set output "$root/doc/lub-shear-bench.png"
+set logscale xy
+set grid
+set xlabel "wall time [s], one rank"
+set ylabel "|stress - reference| / reference"
+set title "lubrication-dominated shear, 216 spheres, strain 1 + 2: plain at 0.5 tau_min, stable yes at dt = 5e-4"
+plot for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1/0 : \$4) w lp pt 7 t sprintf("n = %s (plain, stable)", n), \
+     for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1/0 : \$4):2 w labels offset 1.5,0.6 notitle
+GP
+fi
+echo "wrote $csv and doc/lub-shear-bench.png"
