@@ -12,7 +12,8 @@
 # iterations per solve and the largest overlap; writes doc/lub-shear-bench.{csv,png} (stress
 # error against wall time). Prints figures; not a timed test. Issue 21's goals are printed last.
 #   bash bench/lub-shear-bench.sh [LMP] [ns]     (defaults: build/lmp, "0.5 1 1.5")
-# STRAIN="0.1 0.2" shortens the run (pre-shear and averaged strain) to try the script.
+# PLOT_ONLY=1 redraws the plot from doc/lub-shear-bench.csv. STRAIN="0.1 0.2" shortens the run (pre-shear and averaged strain) to try the script; NP=2 runs
+# every case on 2 MPI ranks, LMP_ARGS="-k on t 2 -sf kk" with the kk styles on 2 threads.
 # SPDX-License-Identifier: GPL-2.0-or-later
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,6 +26,33 @@ work=$root/build/lub-shear-bench
 mkdir -p "$work" && cd "$work"
 export LAMMPS_POTENTIALS=$root/potentials OMP_NUM_THREADS=1
 csv=$root/doc/lub-shear-bench.csv
+launch=()
+np=${NP:-1}
+if [ "$np" != 1 ]; then
+  launch=(mpirun --oversubscribe --allow-run-as-root -np "$np")
+  csv=$root/build/lub-shear-bench/lub-shear-bench.np$np.csv
+fi
+[ -z "${LMP_ARGS:-}" ] || csv=$root/build/lub-shear-bench/lub-shear-bench.args.csv
+# the plot of doc/lub-shear-bench.csv: stress error against wall time (doc runs only)
+plot() {
+  awk -F, 'NR > 1 { d = $8 + 0; d = (d < 0 ? -d : d); if (d < 1e-7) d = 1e-7
+  print $1, $2, $5, d, $7 / $6 > ("err_" $1 ".dat") }' "$csv"
+  [ "$csv" = "$root/doc/lub-shear-bench.csv" ] && command -v gnuplot > /dev/null || return 0
+  gnuplot <<GP
+set terminal pngcairo size 820,560 noenhanced
+set output "$root/doc/lub-shear-bench.png"
+set logscale xy
+set grid
+set xlabel "wall time [s], one rank"
+set ylabel "|stress - reference| / reference (floor 1e-7)"
+set title "lubrication-dominated shear, 216 spheres: plain (0.5 tau_min) and stable yes (dt 5e-4)"
+set key bottom left
+plot for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1/0 : \$4) w lp pt 7 t sprintf("n = %s (plain, stable)", n), \
+     for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? \$5 : 1/0) w p pt 2 t sprintf("n = %s: reference error bar", n), \
+     for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1/0 : \$4):2 w labels offset 1.5,0.6 notitle
+GP
+}
+if [ "${PLOT_ONLY:-0}" = 1 ]; then plot; exit 0; fi
 "$lmp" -in "$deck/in.shear-pack" -log none -screen none -var cells 6 -var phi 0.40 -var out pack.data
 
 # smin, vreg (as a fraction of rate x diameter) per n: for n = 1.5 smin 1e-3 puts tau_min near
@@ -35,10 +63,11 @@ run() {    # tag n dt stable -> prints "wall stress stderr tau_min_min cg overla
   local tag=$1 n=$2 dt=$3 stable=$4 smin vreg t0 wall
   read -r smin vreg <<< "$(settings "$n")"
   t0=$(date +%s.%N)
-  "$lmp" -in "$deck/in.suspension-shear" -log log.$tag -screen none -echo none -var data pack.data \
+  # shellcheck disable=SC2086
+  "${launch[@]}" "$lmp" ${LMP_ARGS:-} -in "$deck/in.suspension-shear" -log log.$tag -screen none -echo none -var data pack.data \
     -var n "$n" -var rate 1 -var rho 0.04 -var smin "$smin" -var vreg_strain "$vreg" -var dt_strain "$dt" \
     -var stable "$stable" -var stable_tol 1e-6 -var strain_pre $strain_pre -var strain_avg $strain_avg -var blocks 8 \
-    -var thermo_every 50 -var dumps 16 -var tag "$tag"
+    -var thermo_every 50 -var dumps 16 -var tag "$tag" > /dev/null
   wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
   local stress err taumin cg ov unconv
   stress=$(awk '/^RESULT/ { print $9 }' log.$tag)
@@ -52,7 +81,7 @@ run() {    # tag n dt stable -> prints "wall stress stderr tau_min_min cg overla
   echo "$wall $stress $err $taumin $cg $ov $unconv"
 }
 
-echo "n,run,dt,dt_over_tau_min,wall_s,stress,stderr,diff_to_reference,cg_per_solve,overlap,unconverged" > "$csv"
+echo "n,run,dt,dt_over_tau_min,wall_s,stress,stderr,rel_diff_to_reference,cg_per_solve,overlap,unconverged" > "$csv"
 summary=()
 for n in $ns; do
   read -r w_s s_s e_s tau cg_s ov_s un_s <<< "$(run stable.$n "$n" 5e-4 yes)"
@@ -61,10 +90,11 @@ for n in $ns; do
   read -r w_p s_p e_p _ _ ov_p _ <<< "$(run plain.$n "$n" "$dt_p" no)"
   read -r w_r s_r e_r _ _ ov_r _ <<< "$(run reference.$n "$n" "$dt_r" no)"
   diff() { awk -v a="$1" -v b="$s_r" 'BEGIN { printf "%+.2f%%", 100 * (a - b) / b }'; }
+  reldiff() { awk -v a="$1" -v b="$s_r" 'BEGIN { printf "%.3e", (a - b) / b }'; }
   for row in "stable 5e-4 $w_s $s_s $e_s $cg_s $ov_s $un_s" "plain $dt_p $w_p $s_p $e_p - $ov_p 0" \
              "reference $dt_r $w_r $s_r $e_r - $ov_r 0"; do
     set -- $row
-    echo "$n,$1,$2,$(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.3g", d / t }'),$3,$4,$5,$(diff "$4"),$6,$7,$8" >> "$csv"
+    echo "$n,$1,$2,$(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.3g", d / t }'),$3,$4,$5,$(reldiff "$4"),$6,$7,$8" >> "$csv"
   done
   summary+=("$(printf "  %-4s %-9.3g %-20s %8s %8s %8s %7s  %-17s %-17s %-8s %5s %8s" "$n" "$tau" \
     "$(awk -v t="$tau" 'BEGIN { printf "%.0f", 5e-4 / t }')" \
@@ -73,7 +103,7 @@ for n in $ns; do
     "$cg_s" "$(awk -v a="$ov_s" -v b="$ov_p" 'BEGIN { printf "%.2f%%", 100 * (a > b ? a : b) }')")")
 done
 
-echo "lub-shear-bench: $(basename "$lmp"), 216 spheres, phi 0.40, rate 1, St 0.01, strain $strain_pre + $strain_avg, one rank, $(nproc --all) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "lub-shear-bench: $(basename "$lmp"), 216 spheres, phi 0.40, rate 1, St 0.01, strain $strain_pre + $strain_avg, $np MPI rank(s)${LMP_ARGS:+ with $LMP_ARGS}, $(nproc --all) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 printf "  %-4s %-9s %-20s %8s %8s %8s %7s  %-17s %-17s %-8s %5s %8s\n" n tau_min "stable dt / tau_min" "ref [s]" "plain" stable "ratio" \
   "plain stress" "stable stress" "ref err" "CG" "overlap"
 printf "%s\n" "${summary[@]}"
@@ -82,19 +112,5 @@ echo "   ref err: standard error of the reference's 8 block means; CG: iteration
 echo "  goals (issue 21): ratio >= 10x for every n with the stable stress within 1% (or the error"
 echo "  bar); CG < 100 per solve; no solve unconverged ($(awk -F, '$2 == "stable" { s += $11 } END { print s + 0 }' "$csv") here)"
 
-awk -F, 'NR > 1 { d = $8; sub("%", "", d); d = (d < 0 ? -d : d) / 100; if (d < 1e-6) d = 1e-6
-  print $1, $2, $5, d > ("err_" $1 ".dat") }' "$csv"
-if command -v gnuplot > /dev/null; then
-  gnuplot <<GP
-set terminal pngcairo size 820,560 noenhanced
-set output "$root/doc/lub-shear-bench.png"
-set logscale xy
-set grid
-set xlabel "wall time [s], one rank"
-set ylabel "|stress - reference| / reference"
-set title "lubrication-dominated shear, 216 spheres, strain 1 + 2: plain at 0.5 tau_min, stable yes at dt = 5e-4"
-plot for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1/0 : \$4) w lp pt 7 t sprintf("n = %s (plain, stable)", n), \
-     for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1/0 : \$4):2 w labels offset 1.5,0.6 notitle
-GP
-fi
-echo "wrote $csv and doc/lub-shear-bench.png"
+plot
+echo "wrote $csv$([ "$csv" != "$root/doc/lub-shear-bench.csv" ] || echo " and doc/lub-shear-bench.png")"
