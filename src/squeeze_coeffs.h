@@ -31,6 +31,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -393,7 +394,7 @@ inline void build_power_table(double n, std::vector<double> &table)
         std::pow(std::ldexp(1.0L, e - 1023), static_cast<long double>(n)));
     // a subnormal scale would lose digits: 0, not held
     table[power::CELLS * power::CELL_STRIDE + e] =
-        (scale != 0.0 && std::fabs(scale) < 2.2250738585072014e-308) ? 0.0 : scale;
+        scale < std::numeric_limits<double>::min() ? 0.0 : scale;
   }
 }
 
@@ -460,7 +461,7 @@ namespace octave {
   // degree 7 (near-best), converted to monomials in the cell's local coordinate.
   inline void build_cells(const FilmForm &form, const double *row, std::vector<double> &cells)
   {
-    cells.assign(static_cast<std::size_t>(CELLS) * CELL_STRIDE, 0.0);
+    cells.assign(TABLE_SIZE, 0.0);
     for (int cell = 0; cell < CELLS; ++cell) {
       const double base = std::ldexp(1.0, cell / CELLS_PER_OCTAVE);
       const double lo =

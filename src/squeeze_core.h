@@ -157,6 +157,7 @@ namespace octave {
   static constexpr int CELL_STRIDE = CELL_DEGREE + 1;
   static constexpr int OCTAVES = 40;    // v = 1 + c in [1, 2^40)
   static constexpr int CELLS = OCTAVES * CELLS_PER_OCTAVE;
+  static constexpr int TABLE_SIZE = CELLS * CELL_STRIDE;    // doubles in FilmForm::cells
   static constexpr double C_TABLE_END = 1099511627775.0;    // 2^40 - 1 (1.1e12): table's last c
   static constexpr int NEAR_PIECES = 16;                    // quarter octaves of v in [1, 16)
   static constexpr int NEAR_COEFFS = 16;                    // Chebyshev degree 15 per piece
@@ -173,7 +174,7 @@ struct FilmForm {
   double coeff[5] = {0, 0, 0, 0, 0};    // A1..A5 or B1..B3
   double b3_power = 0.0;                // 2n - 1, for B3
   // OCTAVE
-  const double *cells = nullptr;    // octave::CELLS * CELL_STRIDE run-time polynomials
+  const double *cells = nullptr;    // octave::TABLE_SIZE: the run-time polynomials
   const double *power = nullptr;    // power::TABLE_SIZE: x^n for this n (PowKind::TABLE)
   double a = 0.0, b = 0.0;          // (n+3)/2, (3n-1)/2
   double far_p[octave::FAR_COEFFS] = {};

@@ -47,7 +47,7 @@ template <bool WITH_EXACT = true, class F> void with_form(FormKind form, PowKind
           return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::ONE>());
         case PowKind::THREE_HALVES:
           return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::THREE_HALVES>());
-        case PowKind::GENERAL:
+        case PowKind::GENERAL:    // OCTAVE's x^n for any n is its table
         case PowKind::TABLE:
           return f(FormTag<FormKind::OCTAVE>(), PowTag<PowKind::TABLE>());
       }

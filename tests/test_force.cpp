@@ -81,7 +81,7 @@ TEST(Force, LowSpeedLawIsLinearAndContinuous)
 // against x^n in long double: within 1e-15 relative wherever the loop can meet it. x = V B / s0^2
 // spans speeds 1e-12..1e6 and gaps 1e-9 R..R (1e-12..1e24 for R = 1); tested on 1e-300..1e300,
 // with the cell edges, powers of two and the values left to std::pow.
-TEST(Force, TablePowerMatchesPowToOneUlpScale)
+TEST(Force, TablePowerMatchesPowTo1e15)
 {
   std::vector<double> table;
   for (double n : {0.0, 0.1, 0.35, 1.0 / 3.0, 0.5, 0.77, 1.0, 1.2, 1.5, 1.9, 2.0, 3.0}) {

@@ -128,8 +128,7 @@ template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::init_o
 {
   const double cut = PairSqueezePowerlaw::init_one(i, j);
   squeeze::PairParams p = pair_params(i, j);
-  p.form.cells = device_table(
-      p.form.cells, static_cast<std::size_t>(squeeze::octave::CELLS) * squeeze::octave::CELL_STRIDE);
+  p.form.cells = device_table(p.form.cells, squeeze::octave::TABLE_SIZE);
   p.form.power = device_table(p.form.power, squeeze::power::TABLE_SIZE);
   k_params.h_view(i, j) = p;
   k_params.h_view(j, i) = p;
