@@ -131,28 +131,38 @@ void FixSqueezeStable::find_held_atoms()
 
 namespace {
 // the solver's communication: the fix's exchanges and MPI sums
+// (none where the solve has no ghosts: one rank)
 struct FixComm {
   FixSqueezeStable *fix;
   MPI_Comm world;
-  bool newton;
-  void forward(double *data, int width) { fix->exchange(data, width, true); }
+  bool newton, ghosts;
+  void forward(double *data, int width)
+  {
+    if (ghosts) fix->exchange(data, width, true);
+  }
   void reverse(double *data, int width)
   {
-    if (newton) fix->exchange(data, width, false);    // newton off: no ghost terms made
+    if (ghosts && newton) fix->exchange(data, width, false);    // newton off: no ghost terms
   }
   void sum(double *data, int count)
   {
     MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
   }
-  void restrict_to(const double *atom_flags) { fix->restrict_exchange(atom_flags); }
+  void restrict_to(const double *atom_flags)
+  {
+    if (ghosts) fix->restrict_exchange(atom_flags);
+  }
 };
 }    // namespace
 
 // The solver's pairs from the neighbour list (squeeze::implicit_pair: frozen geometry, damper
 // law, v* approach speed, gap guard), written into an array that only grows (its length is the
 // list's, an upper bound), through local pointers: a store into a std::vector member would make
-// the compiler reload every member array of the loop after it.
-template <FormKind KIND, squeeze::PowKind P> void FixSqueezeStable::build_implicit_pairs()
+// the compiler reload every member array of the loop after it. owner_of (one rank): the owned
+// atom of each ghost, indexed by the ghost's index; a pair's j is then that atom (its position
+// stays the ghost's, j_site), and the solve has no ghosts.
+template <FormKind KIND, squeeze::PowKind P>
+void FixSqueezeStable::build_implicit_pairs(const int *owner_of)
 {
   const double *const *const x = atom->x;
   const double *const radius = atom->radius;
@@ -202,7 +212,8 @@ template <FormKind KIND, squeeze::PowKind P> void FixSqueezeStable::build_implic
       squeeze::implicit_pair<KIND, P>(q, p, del, std::sqrt(rsq), radi, radius[j], vs + 3 * i,
                                       vs + 3 * j, mu, dt);
       q.i = i;
-      q.j = j;
+      q.j = (owner_of && j >= nlocal) ? owner_of[j] : j;
+      q.j_site = j;
       q.to_j = (newton || j < nlocal) ? 1 : 0;
     }
   }
@@ -237,13 +248,18 @@ void FixSqueezeStable::stable_step(int vflag)
     for (int d = 0; d < 3; d++)
       squeeze::held_dof_start(held[i], d, m, dt, accel[4 * i + d], mdt[3 * i + d], usol[3 * i + d]);
   }
+  // one rank: every ghost is an image of an owned atom, whose unknowns its pairs then take, so
+  // that the solve exchanges nothing (its terms are those the images' exchanges would add)
+  const int *const images = solve_images();
+  const int *const owner_of = images ? images - nlocal : nullptr;
   squeeze::with_form(pair->form_kind(), pair->power_kind(), [&](auto form, auto pow) {
-    build_implicit_pairs<decltype(form)::value, decltype(pow)::value>();
+    build_implicit_pairs<decltype(form)::value, decltype(pow)::value>(owner_of);
   });
 
-  FixComm fc{this, world, force->newton_pair != 0};
-  squeeze::ImplicitSolver<squeeze::SerialExec, FixComm> solver(ipairs.data(), n_ipairs, nlocal,
-                                                               nall, mdt.data(), fc, iwork);
+  const bool solve_ghosts = owner_of == nullptr;
+  FixComm fc{this, world, force->newton_pair != 0, solve_ghosts};
+  squeeze::ImplicitSolver<squeeze::SerialExec, FixComm> solver(
+      ipairs.data(), n_ipairs, nlocal, solve_ghosts ? nall : nlocal, mdt.data(), fc, iwork);
   const squeeze::ImplicitStats st = solver.solve(usol.data(), pair->stable_settings());
   record_solve(st);
 
@@ -266,7 +282,7 @@ void FixSqueezeStable::stable_step(int vflag)
     }
     if (vglobal || vatom || cvatom) {
       double del[3], w6[6];
-      for (int d = 0; d < 3; d++) del[d] = atom->x[q.i][d] - atom->x[q.j][d];
+      for (int d = 0; d < 3; d++) del[d] = atom->x[q.i][d] - atom->x[q.j_site][d];
       squeeze::implicit_pair_virial(q, del, w6);
       if (vglobal)
         for (int c = 0; c < 6; c++) top->virial[c] += q.weight() * w6[c];
@@ -283,7 +299,7 @@ void FixSqueezeStable::stable_step(int vflag)
         }
     }
   }
-  if (force->newton_pair) exchange(fimpl.data(), 3, false);
+  if (force->newton_pair && solve_ghosts) exchange(fimpl.data(), 3, false);
   for (int i = 0; i < nlocal; i++)
     for (int d = 0; d < 3; d++)
       if (squeeze::held_takes_force(held[i], d)) f[i][d] += fimpl[3 * i + d];

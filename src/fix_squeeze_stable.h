@@ -21,6 +21,8 @@ FixStyle(SQUEEZE_STABLE,FixSqueezeStable);
 #ifndef LMP_FIX_SQUEEZE_STABLE_H
 #define LMP_FIX_SQUEEZE_STABLE_H
 
+#include "atom.h"
+#include "comm.h"
 #include "fix.h"
 #include "squeeze_exchange.h"
 #include "squeeze_implicit.h"
@@ -54,6 +56,14 @@ class FixSqueezeStable : public Fix {
     ghosts.exchange(lmp, static_cast<Fix *>(this), data, width, forward);
   }
   void restrict_exchange(const double *atom_flags) { ghosts.restrict_to(atom_flags); }
+  // One rank: the owned atom of every ghost (its periodic image), indexed by the ghost's index
+  // minus nlocal, whose unknowns the solve takes for the ghost's, so that it exchanges nothing.
+  // Several ranks: nullptr (the solve's ghosts are exchanged).
+  const int *solve_images()
+  {
+    if (comm->nprocs > 1 || atom->nghost == 0) return nullptr;
+    return ghosts.image_owners(lmp, static_cast<Fix *>(this)).data();
+  }
 
  protected:
   class PairSqueezePowerlaw *pair;
@@ -85,7 +95,8 @@ class FixSqueezeStable : public Fix {
   std::vector<squeeze::ImplicitPair> ipairs;      // [0, n_ipairs): this step's pairs
   int n_ipairs = 0;
   squeeze::ImplicitWorkspace<squeeze::SerialExec> iwork;
-  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs();
+  template <squeeze::FormKind KIND, squeeze::PowKind P>
+  void build_implicit_pairs(const int *owner_of);
 };
 
 }    // namespace LAMMPS_NS

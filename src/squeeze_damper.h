@@ -105,6 +105,7 @@ struct ImplicitPair {
   signed char to_j = 1;       // 1: this rank adds the pair's terms to j (j owned, or newton on)
   signed char coupled = 1;    // 1: an unknown of the coupled solve; 0: stepped explicitly
   signed char pinned = 0;     // 1: kept in the coupled solve (its explicit step broke the guard)
+  int j_site = 0;    // the atom at j's position: j, or the ghost image where j is its owned atom
   double e[3] = {0, 0, 0};    // unit normal (x_i - x_j) / r
   DamperLaw law;
   double vstar = 0.0;            // approach speed that the other forces alone give

@@ -8,9 +8,8 @@
    owner's. restrict_to(flags): from there only atoms whose flag is > 0 travel (both sides of an
    exchange hold the same flags, a ghost's is its owner's, so the k-th value one side packs is the
    k-th the other unpacks; the message is shorter than the receive's bound, which MPI allows).
-   On one rank every ghost is a periodic image of an owned atom: the exchanges are then copies
-   from (forward) and sums into (reverse) that atom, without the swaps' packing and messages
-   (LAMMPS adds an image of an image through the image between: the same sum).
+   On one rank every ghost is a periodic image of an owned atom (image_owners): the stable mode's
+   solve then takes that atom's unknowns for the ghost's and exchanges nothing.
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_EXCHANGE_H
@@ -28,27 +27,6 @@ namespace squeeze_exchange {
 
 using LAMMPS_NS::bigint;
 
-namespace detail {
-  // forward: each listed ghost's value is its atom's; reverse: it is added to its atom's.
-  // ghosts: the listed ghosts (nullptr: nlocal .. nlocal + count); owner[a]: ghost a's atom.
-  // W > 0: the width at compile time (the solver's vectors, 3 wide, unrolled)
-  template <int W>
-  void copy_images(double *data, int width, bool forward, const int *owner, const int *ghosts,
-                   int count, int nlocal)
-  {
-    const int w = W > 0 ? W : width;
-    for (int h = 0; h < count; h++) {
-      const int a = ghosts ? ghosts[h] : nlocal + h;
-      double *const image = data + w * static_cast<bigint>(a);
-      double *const owned = data + w * static_cast<bigint>(owner[a]);
-      if (forward)
-        for (int c = 0; c < w; c++) image[c] = owned[c];
-      else
-        for (int c = 0; c < w; c++) owned[c] += image[c];
-    }
-  }
-}    // namespace detail
-
 class GhostExchange {
  public:
   // data of nlocal + nghost atoms, width values each; Owner: the Pair or Fix whose pack/unpack
@@ -56,8 +34,28 @@ class GhostExchange {
   template <class Owner>
   void exchange(LAMMPS_NS::LAMMPS *lmp, Owner *owner, double *data, int width, bool forward)
   {
-    if (lmp->comm->nprocs == 1) return exchange_with_images(lmp, owner, data, width, forward);
     through_swaps(lmp, owner, data, width, forward);
+  }
+
+  // One rank: the owned atom of every ghost (each a periodic image), indexed by the ghost's
+  // local index minus nlocal; found by one exchange per neighbour-list build
+  template <class Owner> const std::vector<int> &image_owners(LAMMPS_NS::LAMMPS *lmp, Owner *owner)
+  {
+    const int nlocal = lmp->atom->nlocal, nghost = lmp->atom->nghost;
+    if (image_build != lmp->neighbor->ncalls || static_cast<int>(image_owner.size()) != nghost) {
+      // each atom's own index, sent through the swaps unrestricted: an image of an image
+      // receives the index its source received
+      std::vector<double> index(nlocal + nghost);
+      for (int i = 0; i < nlocal; i++) index[i] = i;
+      const double *const flags = mask;
+      mask = nullptr;
+      through_swaps(lmp, owner, index.data(), 1, true);
+      mask = flags;
+      image_owner.resize(nghost);
+      for (int g = 0; g < nghost; g++) image_owner[g] = static_cast<int>(index[nlocal + g]);
+      image_build = lmp->neighbor->ncalls;
+    }
+    return image_owner;
   }
 
   // from here exchange only the atoms whose flag is > 0 (nullptr: all); each swap's flagged
@@ -151,8 +149,7 @@ class GhostExchange {
     std::vector<int> atoms;
   };
   std::vector<Subset> subsets;
-  // one rank: image_owner[g - nlocal], the owned atom of ghost g, found by one exchange per
-  // neighbour-list build
+  // image_owners(): image_owner[g - nlocal] is ghost g's atom
   std::vector<int> image_owner;
   bigint image_build = -1;    // neighbor->ncalls when image_owner was found
 
@@ -179,41 +176,6 @@ class GhostExchange {
     else
       squeeze_compat::reverse_comm(lmp->comm, owner);
     data = nullptr;
-  }
-
-  // A stable step on 1000 periodic spheres (bench/in.stable-cost) takes 2% less time at n = 1
-  // and 0.5 or 10 tau_min with it, where CG exchanges 2 arrays per iteration.
-  template <class Owner>
-  void exchange_with_images(LAMMPS_NS::LAMMPS *lmp, Owner *owner, double *array, int w,
-                            bool forward)
-  {
-    const int nlocal = lmp->atom->nlocal, nghost = lmp->atom->nghost;
-    if (image_build != lmp->neighbor->ncalls || static_cast<int>(image_owner.size()) != nghost) {
-      // each atom's own index, sent through the swaps unrestricted: an image of an image
-      // receives the index its source received
-      std::vector<double> index(nlocal + nghost);
-      for (int i = 0; i < nlocal; i++) index[i] = i;
-      const double *const flags = mask;
-      mask = nullptr;
-      through_swaps(lmp, owner, index.data(), 1, true);
-      mask = flags;
-      image_owner.resize(nghost);
-      for (int g = 0; g < nghost; g++) image_owner[g] = static_cast<int>(index[nlocal + g]);
-      image_build = lmp->neighbor->ncalls;
-    }
-    // restricted: the flagged ghosts, listed at the first exchange under these flags
-    const int *ghosts = nullptr;
-    int count = nghost;
-    if (mask) {
-      const std::vector<int> &flagged = subset(nullptr, nlocal, nghost);
-      ghosts = flagged.data();
-      count = static_cast<int>(flagged.size());
-    }
-    const int *const owner_of = image_owner.data() - nlocal;
-    if (w == 3)
-      detail::copy_images<3>(array, w, forward, owner_of, ghosts, count, nlocal);
-    else
-      detail::copy_images<0>(array, w, forward, owner_of, ghosts, count, nlocal);
   }
 };
 

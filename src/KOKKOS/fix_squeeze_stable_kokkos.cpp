@@ -8,6 +8,7 @@
 #include "atom_kokkos.h"
 #include "atom_masks.h"
 #include "force.h"
+#include "neighbor.h"
 #include "neigh_list_kokkos.h"
 #include "pair_squeeze_powerlaw_kokkos.h"
 #include "squeeze_dispatch.h"
@@ -45,16 +46,40 @@ void FixSqueezeStableKokkos<DeviceType>::exchange_device(double *data, int width
                                                 forward);
 }
 
+// One rank: solve_images() to the device, once per neighbour-list build; false on several ranks
+template <class DeviceType> bool FixSqueezeStableKokkos<DeviceType>::copy_solve_images()
+{
+  const ExecutionSpace space = execution_space;
+  execution_space = Host;    // its exchange runs on host arrays
+  const int *const images = solve_images();
+  execution_space = space;
+  if (!images) return false;
+  const int nghost = atom->nghost;
+  if (image_owner_build != neighbor->ncalls || d_image_owner.extent_int(0) != nghost) {
+    squeeze_kk::fit(d_image_owner, nghost, "pair:squeeze:image_owner");
+    Kokkos::deep_copy(
+        d_image_owner,
+        Kokkos::View<const int *, LMPHostType, Kokkos::MemoryTraits<Kokkos::Unmanaged>>(images,
+                                                                                        nghost));
+    image_owner_build = neighbor->ncalls;
+  }
+  return true;
+}
+
 namespace {
-// the solver's communication: device arrays through the fix's ghost exchange, MPI sums
+// the solver's communication: device arrays through the fix's ghost exchange, MPI sums (no
+// exchange where the solve has no ghosts: one rank)
 template <class DeviceType> struct SqueezeKokkosComm {
   FixSqueezeStableKokkos<DeviceType> *fix;
   MPI_Comm world;
-  bool newton;
-  void forward(double *data, int width) { fix->exchange_device(data, width, true); }
+  bool newton, ghosts;
+  void forward(double *data, int width)
+  {
+    if (ghosts) fix->exchange_device(data, width, true);
+  }
   void reverse(double *data, int width)
   {
-    if (newton) fix->exchange_device(data, width, false);    // newton off: no ghost terms
+    if (ghosts && newton) fix->exchange_device(data, width, false);    // newton off: none
   }
   void sum(double *data, int count)
   {
@@ -127,24 +152,26 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::stable_step
         });
   }
   kp->k_params.template sync<DeviceType>();
+  // one rank: the pairs take the owned atoms of their ghosts, and the solve has no ghosts
+  const bool images = copy_solve_images();
   // (form exact: refused by the pair style's init_style())
   squeeze::with_form<false>(kp->form_kind(), kp->power_kind(), [&](auto form, auto pow) {
-    build_implicit_pairs_kk<decltype(form)::value, decltype(pow)::value>();
+    build_implicit_pairs_kk<decltype(form)::value, decltype(pow)::value>(images);
   });
 
-  SqueezeKokkosComm<DeviceType> kc{this, world, force->newton_pair != 0};
+  SqueezeKokkosComm<DeviceType> kc{this, world, force->newton_pair != 0, !images};
   squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(
-      d_ipairs.data(), n_ipairs, nlocal, nall, d_mdt.data(), kc, d_iwork);
+      d_ipairs.data(), n_ipairs, nlocal, images ? nlocal : nall, d_mdt.data(), kc, d_iwork);
   record_solve(solver.solve(d_usol.data(), pair->stable_settings()));
-  implicit_forces_kk(vflag);
+  implicit_forces_kk(vflag, images);
 }
 
 // The pairs inside gapcut, in list order: a count per list entry, its prefix sum, then the pairs
 // (squeeze::implicit_pair). A full list holds a pair of owned atoms twice; the solve takes it
-// from its lower index.
+// from its lower index. images: a ghost j's unknowns are its owned atom's (d_image_owner).
 template <class DeviceType>
 template <FormKind KIND, PowKind P>
-void FixSqueezeStableKokkos<DeviceType>::build_implicit_pairs_kk()
+void FixSqueezeStableKokkos<DeviceType>::build_implicit_pairs_kk(const bool images)
 {
   auto *kp = kk_pair();
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(kp->list);
@@ -163,6 +190,7 @@ void FixSqueezeStableKokkos<DeviceType>::build_implicit_pairs_kk()
   const bool full = kp->neighflag == FULL;
   const bool newton = force->newton_pair != 0;
   const double dt = update->dt;
+  auto image_owner = d_image_owner;
   using Range = Kokkos::RangePolicy<DeviceType>;
 
   squeeze_kk::fit(d_pair_count, inum, "pair:squeeze:pair_count");
@@ -217,7 +245,8 @@ void FixSqueezeStableKokkos<DeviceType>::build_implicit_pairs_kk()
           squeeze::implicit_pair<KIND, P>(q, p, del, sqrt(rsq), radius_(i), radius_(j),
                                           &vstar_(3 * i), &vstar_(3 * j), mu, dt);
           q.i = i;
-          q.j = j;
+          q.j = (images && j >= nlocal_) ? image_owner(j - nlocal_) : j;
+          q.j_site = j;
           q.to_j = (newton || j < nlocal_) ? 1 : 0;
         }
       });
@@ -225,7 +254,8 @@ void FixSqueezeStableKokkos<DeviceType>::build_implicit_pairs_kk()
 
 // The implicit pair forces into f (held components keep what their fix set) and the virial of
 // the integrator's request (global and per atom), as the CPU class's stable_step() adds them
-template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::implicit_forces_kk(int vflag)
+template <class DeviceType>
+void FixSqueezeStableKokkos<DeviceType>::implicit_forces_kk(int vflag, bool images)
 {
   auto *kp = kk_pair();
   const int nlocal = kp->nlocal, nall = kp->nall;
@@ -255,7 +285,7 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::implicit_fo
           if (q.to_j) Kokkos::atomic_add(&fimpl(3 * q.j + d), -fc);
         }
         double del[3], w6[6];
-        for (int d = 0; d < 3; d++) del[d] = x_(q.i, d) - x_(q.j, d);
+        for (int d = 0; d < 3; d++) del[d] = x_(q.i, d) - x_(q.j_site, d);
         squeeze::implicit_pair_virial(q, del, w6);
         for (int c = 0; c < 6; c++) acc.v[c] += q.weight() * w6[c];
         if (per_atom)
@@ -265,7 +295,7 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::implicit_fo
           }
       },
       vir);
-  if (force->newton_pair) exchange_device(d_fimpl.data(), 3, false);
+  if (force->newton_pair && !images) exchange_device(d_fimpl.data(), 3, false);
   auto f_ = kp->f;
   auto held_ = d_held;
   Kokkos::parallel_for(

@@ -37,14 +37,17 @@ template <class DeviceType> class FixSqueezeStableKokkos : public FixSqueezeStab
 
   // public: CUDA's device lambdas may not sit in protected member functions
   void stable_step(int vflag) override;
-  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs_kk();
-  void implicit_forces_kk(int vflag);
+  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs_kk(bool images);
+  void implicit_forces_kk(int vflag, bool images);
 
  private:
   PairSqueezePowerlawKokkos<DeviceType> *kk_pair() const;
   using Exec = squeeze::KokkosExec<DeviceType>;
   Kokkos::View<double *, DeviceType> d_accel, d_vstar, d_mdt, d_usol, d_fimpl, d_vimpl;
   Kokkos::View<int *, DeviceType> d_held, d_pair_count;
+  Kokkos::View<int *, DeviceType> d_image_owner;    // solve_images() in DeviceType's memory
+  bigint image_owner_build = -1;                    // neighbor->ncalls when it was copied
+  bool copy_solve_images();
   Kokkos::View<squeeze::ImplicitPair *, DeviceType> d_ipairs;
   int n_ipairs = 0;
   squeeze::ImplicitWorkspace<Exec> d_iwork;
