@@ -4,8 +4,10 @@
 # elastic contacts): 216 polydisperse frictionless spheres (examples/suspension-shear, phi 0.40,
 # started at rest), rate 1, density 0.04, Hooke kn 1e4 without damping, gapcut 0.25, strain
 # 1 + 2, one MPI rank, for n = 0.5, 1 and 1.5. Per n:
-#   stable    `stable yes` at dt = 5e-4 (5 steps per contact of the smallest pair), stable_tol 1e-6
-#   plain     the plain mode at 0.5x the smallest tau_min the stable run sampled (every 50 steps)
+#   stable    `stable yes` at dt = 5e-4 (5 steps per contact of the smallest pair) with
+#             stable_tol 1e-6 and 1e-4, and at dt = 1e-3 (2.5 steps) with stable_tol 1e-4
+#   plain     the plain mode at 0.5x the smallest tau_min the first stable run sampled (every 50
+#             steps)
 #   reference the plain mode at 0.2x that tau_min (the converged stress)
 # Prints wall time, the mean shear stress over the last strain 2 with the standard error of its
 # 8 block means, the stress differences to the reference, the wall ratio plain / stable, CG
@@ -36,7 +38,8 @@ fi
 # the plot of doc/lub-shear-bench.csv: stress error against wall time (doc runs only)
 plot() {
   awk -F, 'NR > 1 { d = $8 + 0; d = (d < 0 ? -d : d); if (d < 1e-7) d = 1e-7
-  print $1, $2, $5, d, $7 / $6 > ("err_" $1 ".dat") }' "$csv"
+  run = $2 == "stable" ? "stable:" $3 ":" $12 : $2
+  print $1, run, $5, d, $7 / $6 > ("err_" $1 ".dat") }' "$csv"
   [ "$csv" = "$root/doc/lub-shear-bench.csv" ] && command -v gnuplot > /dev/null || return 0
   gnuplot <<GP
 set terminal pngcairo size 820,560 noenhanced
@@ -45,7 +48,7 @@ set logscale xy
 set grid
 set xlabel "wall time [s], one rank"
 set ylabel "|stress - reference| / reference (floor 1e-7)"
-set title "lubrication-dominated shear, 216 spheres: plain (0.5 tau_min) and stable yes (dt 5e-4)"
+set title "lubrication-dominated shear, 216 spheres: plain (0.5 tau_min) and stable yes (stable:dt:tol)"
 set key bottom left
 plot for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1/0 : \$4) w lp pt 7 t sprintf("n = %s (plain, stable)", n), \
      for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? \$5 : 1/0) w p pt 2 t sprintf("n = %s: reference error bar", n), \
@@ -59,14 +62,17 @@ if [ "${PLOT_ONLY:-0}" = 1 ]; then plot; exit 0; fi
 # 3e-7, where the plain mode is out of reach; its row uses smin 1e-2
 settings() { case $1 in 0.5) echo "0.001 0.001";; 1) echo "0.001 0.1";; 1.5) echo "0.01 0.1";; esac; }
 
-run() {    # tag n dt stable -> prints "wall stress stderr tau_min_min cg overlap unconverged"
-  local tag=$1 n=$2 dt=$3 stable=$4 smin vreg t0 wall
+# the stable runs: dt and stable_tol
+stable_runs=("5e-4 1e-6" "5e-4 1e-4" "1e-3 1e-4")
+
+run() {    # tag n dt stable tol -> prints "wall stress stderr tau_min_min cg overlap unconverged"
+  local tag=$1 n=$2 dt=$3 stable=$4 tol=${5:-1e-6} smin vreg t0 wall
   read -r smin vreg <<< "$(settings "$n")"
   t0=$(date +%s.%N)
   # shellcheck disable=SC2086
   "${launch[@]}" "$lmp" ${LMP_ARGS:-} -in "$deck/in.suspension-shear" -log log.$tag -screen none -echo none -var data pack.data \
     -var n "$n" -var rate 1 -var rho 0.04 -var smin "$smin" -var vreg_strain "$vreg" -var dt_strain "$dt" \
-    -var stable "$stable" -var stable_tol 1e-6 -var strain_pre $strain_pre -var strain_avg $strain_avg -var blocks 8 \
+    -var stable "$stable" -var stable_tol "$tol" -var strain_pre $strain_pre -var strain_avg $strain_avg -var blocks 8 \
     -var thermo_every 50 -var dumps 16 -var tag "$tag" > /dev/null
   wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
   local stress err taumin cg ov unconv
@@ -81,34 +87,62 @@ run() {    # tag n dt stable -> prints "wall stress stderr tau_min_min cg overla
   echo "$wall $stress $err $taumin $cg $ov $unconv"
 }
 
-echo "n,run,dt,dt_over_tau_min,wall_s,stress,stderr,rel_diff_to_reference,cg_per_solve,overlap,unconverged" > "$csv"
+echo "n,run,dt,dt_over_tau_min,wall_s,stress,stderr,rel_diff_to_reference,cg_per_solve,overlap,unconverged,stable_tol" > "$csv"
 summary=()
 for n in $ns; do
-  read -r w_s s_s e_s tau cg_s ov_s un_s <<< "$(run stable.$n "$n" 5e-4 yes)"
+  stable_rows=()
+  tau=
+  for k in "${!stable_runs[@]}"; do
+    read -r dt_s tol_s <<< "${stable_runs[$k]}"
+    read -r w_s s_s e_s tau_s cg_s ov_s un_s <<< "$(run stable.$n.$k "$n" "$dt_s" yes "$tol_s")"
+    [ -n "$tau" ] || tau=$tau_s    # the plain runs' dt: from the first stable run
+    stable_rows+=("stable $dt_s $w_s $s_s $e_s $cg_s $ov_s $un_s $tol_s")
+  done
   dt_p=$(awk -v t="$tau" 'BEGIN { printf "%.4g", 0.5 * t }')
   dt_r=$(awk -v t="$tau" 'BEGIN { printf "%.4g", 0.2 * t }')
   read -r w_p s_p e_p _ _ ov_p _ <<< "$(run plain.$n "$n" "$dt_p" no)"
   read -r w_r s_r e_r _ _ ov_r _ <<< "$(run reference.$n "$n" "$dt_r" no)"
   diff() { awk -v a="$1" -v b="$s_r" 'BEGIN { printf "%+.2f%%", 100 * (a - b) / b }'; }
   reldiff() { awk -v a="$1" -v b="$s_r" 'BEGIN { printf "%.3e", (a - b) / b }'; }
-  for row in "stable 5e-4 $w_s $s_s $e_s $cg_s $ov_s $un_s" "plain $dt_p $w_p $s_p $e_p - $ov_p 0" \
-             "reference $dt_r $w_r $s_r $e_r - $ov_r 0"; do
+  for row in "${stable_rows[@]}" "plain $dt_p $w_p $s_p $e_p - $ov_p 0 -" \
+             "reference $dt_r $w_r $s_r $e_r - $ov_r 0 -"; do
     set -- $row
-    echo "$n,$1,$2,$(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.3g", d / t }'),$3,$4,$5,$(reldiff "$4"),$6,$7,$8" >> "$csv"
+    echo "$n,$1,$2,$(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.3g", d / t }'),$3,$4,$5,$(reldiff "$4"),$6,$7,$8,$9" >> "$csv"
   done
-  summary+=("$(printf "  %-4s %-9.3g %-20s %8s %8s %8s %7s  %-17s %-17s %-8s %5s %8s" "$n" "$tau" \
-    "$(awk -v t="$tau" 'BEGIN { printf "%.0f", 5e-4 / t }')" \
-    "$w_r" "$w_p" "$w_s" "$(awk -v a="$w_p" -v b="$w_s" 'BEGIN { printf "%.1fx", a / b }')" \
-    "$(printf "%.4g" "$s_p") ($(diff "$s_p"))" "$(printf "%.4g" "$s_s") ($(diff "$s_s"))" "+-$(awk -v e="$e_r" -v s="$s_r" 'BEGIN { printf "%.2f%%", 100 * e / s }')" \
-    "$cg_s" "$(awk -v a="$ov_s" -v b="$ov_p" 'BEGIN { printf "%.2f%%", 100 * (a > b ? a : b) }')")")
+  refbar="+-$(awk -v e="$e_r" -v s="$s_r" 'BEGIN { printf "%.2f%%", 100 * e / s }')"
+  summary+=("$(printf "  %-4s %-9.3g %-22s %8s %8s %7s %7s  %-18s %-8s %5s %8s" "$n" "$tau" "plain (0.5 tau_min)" \
+    "-" "$w_p" "-" "-" "$(printf "%.4g" "$s_p") ($(diff "$s_p"))" "$refbar" "-" "$(awk -v a="$ov_p" 'BEGIN { printf "%.2f%%", 100 * a }')")")
+  for row in "${stable_rows[@]}"; do
+    set -- $row
+    summary+=("$(printf "  %-4s %-9.3g %-22s %8s %8s %7s %7s  %-18s %-8s %5s %8s" "$n" "$tau" \
+      "stable $2 ($(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.0f", d / t }') tau_min)" "$9" "$3" \
+      "$(awk -v a="$w_p" -v b="$3" 'BEGIN { printf "%.1fx", a / b }')" "$8" \
+      "$(printf "%.4g" "$4") ($(diff "$4"))" "$refbar" "$6" "$(awk -v a="$7" 'BEGIN { printf "%.2f%%", 100 * a }')")")
+  done
 done
 
 echo "lub-shear-bench: $(basename "$lmp"), 216 spheres, phi 0.40, rate 1, St 0.01, strain $strain_pre + $strain_avg, $np MPI rank(s)${LMP_ARGS:+ with $LMP_ARGS}, $(nproc --all) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
-printf "  %-4s %-9s %-20s %8s %8s %8s %7s  %-17s %-17s %-8s %5s %8s\n" n tau_min "stable dt / tau_min" "ref [s]" "plain" stable "ratio" \
-  "plain stress" "stable stress" "ref err" "CG" "overlap"
+printf "  %-4s %-9s %-22s %8s %8s %7s %7s  %-18s %-8s %5s %8s\n" n tau_min "run (dt)" "tol" "wall [s]" "ratio" "unconv" \
+  "stress (diff)" "ref err" "CG" "overlap"
 printf "%s\n" "${summary[@]}"
 echo "  (stress: mean sigma_xy over strain $strain_avg and its difference to the reference at 0.2 tau_min;"
-echo "   ref err: standard error of the reference's 8 block means; CG: iterations per solve)"
+echo "   ref err: standard error of the reference's 8 block means; ratio: plain wall / stable wall;"
+echo "   unconv: solves not converged; CG: iterations per solve; overlap: the largest, of the diameter)"
+# per n, the stable run of the largest ratio whose stress is within 1% of the reference, and the
+# one within the reference's error bar
+awk -F, 'NR > 1 && $2 == "plain" { wp[$1] = $5 } NR > 1 && $2 == "reference" { bar[$1] = $7 / $6 }
+  NR > 1 && $2 == "stable" { d = $8 < 0 ? -$8 : $8; r[NR] = $1 " " $3 " " $12 " " $5 " " d }
+  END { for (k in r) { split(r[k], a, " "); n = a[1]; ratio = wp[n] / a[4]
+      if (a[5] <= 0.01 && ratio > best1[n]) { best1[n] = ratio; at1[n] = a[2] " tol " a[3] }
+      if (a[5] <= (bar[n] > 0.01 ? bar[n] : 0.01) && ratio > bestb[n]) { bestb[n] = ratio; atb[n] = a[2] " tol " a[3] } }
+    for (n in wp) printf "  n = %s: best ratio within 1%%: %s; within the error bar (+-%.1f%%): %s\n", n,
+      best1[n] ? sprintf("%.1fx (dt %s)", best1[n], at1[n]) : "none", 100 * bar[n],
+      bestb[n] ? sprintf("%.1fx (dt %s)", bestb[n], atb[n]) : "none" }' "$csv" | sort
+# what the tolerance moves: stable_tol 1e-4 against 1e-6 at the same dt
+awk -F, 'NR > 1 && $2 == "stable" { st[$1 " " $3 " " $12] = $6 }
+  END { for (k in st) { split(k, a, " "); if (a[3] != "1e-4" || !((a[1] " " a[2] " 1e-6") in st)) continue
+      b = st[a[1] " " a[2] " 1e-6"]; d = (st[k] - b) / b
+      printf "  n = %s, dt %s: stable_tol 1e-4 moves the mean stress by %.1e of its value against 1e-6\n", a[1], a[2], d } }' "$csv" | sort
 echo "  goals (issue 21): ratio >= 10x for every n with the stable stress within 1% (or the error"
 echo "  bar); CG < 100 per solve; no solve unconverged ($(awk -F, '$2 == "stable" { s += $11 } END { print s + 0 }' "$csv") here)"
 
