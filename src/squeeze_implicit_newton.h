@@ -135,11 +135,12 @@ inline void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitS
         break;
       }
       ++st.newton;
-      // CG to the Newton step's own accuracy (sqrt of the residual: superlinear convergence),
+      // CG to the relative accuracy of the residual itself (the forcing term of quadratic
+      // convergence; sqrt of it, superlinear, took more Newton iterations and as many CG ones),
       // never below what the tolerance needs (half of it, relative to the residual now)
       const double needed = 0.5 * set.tol / st.residual;
       const double eta =
-          std::fmin(0.1, quadratic ? needed : std::fmax(needed, std::sqrt(st.residual)));
+          std::fmin(0.1, quadratic ? needed : std::fmax(needed, st.residual));
       st.cg += newton_direction(eta, set.max_cg);
       double *pd = Exec::data(p);
       comm.forward(pd, 3);
