@@ -32,9 +32,15 @@ class GhostExchange {
   // data of nlocal + nghost atoms, width values each; Owner: the Pair or Fix whose pack/unpack
   // functions call this class's
   template <class Owner>
-  void exchange(LAMMPS_NS::LAMMPS *lmp, Owner *owner, double *data, int width, bool forward)
+  void exchange(LAMMPS_NS::LAMMPS *lmp, Owner *owner, double *array, int w, bool forward)
   {
-    through_swaps(lmp, owner, data, width, forward);
+    data = array;
+    width = w;
+    if (forward)
+      squeeze_compat::forward_comm(lmp->comm, owner);
+    else
+      squeeze_compat::reverse_comm(lmp->comm, owner);
+    data = nullptr;
   }
 
   // One rank: the owned atom of every ghost (each a periodic image), indexed by the ghost's
@@ -49,7 +55,7 @@ class GhostExchange {
       for (int i = 0; i < nlocal; i++) index[i] = i;
       const double *const flags = mask;
       mask = nullptr;
-      through_swaps(lmp, owner, index.data(), 1, true);
+      exchange(lmp, owner, index.data(), 1, true);
       mask = flags;
       image_owner.resize(nghost);
       for (int g = 0; g < nghost; g++) image_owner[g] = static_cast<int>(index[nlocal + g]);
@@ -164,18 +170,6 @@ class GhostExchange {
       if (mask[a] > 0.0) atoms.push_back(a);
     }
     return atoms;
-  }
-
-  template <class Owner>
-  void through_swaps(LAMMPS_NS::LAMMPS *lmp, Owner *owner, double *array, int w, bool forward)
-  {
-    data = array;
-    width = w;
-    if (forward)
-      squeeze_compat::forward_comm(lmp->comm, owner);
-    else
-      squeeze_compat::reverse_comm(lmp->comm, owner);
-    data = nullptr;
   }
 };
 
