@@ -172,6 +172,13 @@ void PairSqueezePowerlaw::eval()
   const int stride = atom_ntypes + 1;
   const double *const share = shares.data();    // counted by compute() where vreg auto is used
 
+  // An atom's partners in blocks: the in-range test for the block without a branch, then stage 1
+  // of the force (squeeze_pair.h) for those inside gapcut, then stage 2 with the scatter.
+  constexpr int BLOCK = 64;
+  int near_j[BLOCK];
+  double near_del[BLOCK][4];    // x_i - x_j, |x_i - x_j|^2
+  squeeze::PairForceStage near_stage[BLOCK];
+
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
@@ -182,32 +189,52 @@ void PairSqueezePowerlaw::eval()
     const int jnum = numneigh[i];
     double fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
 
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const double delx = xtmp - x[j][0];
-      const double dely = ytmp - x[j][1];
-      const double delz = ztmp - x[j][2];
-      const double rsq = delx * delx + dely * dely + delz * delz;
-      const squeeze::PairParams &p = row[type[j]];
-      const double radj = radius[j];
-      const double reach = radi + radj + p.gapcut;
-      if (rsq > reach * reach) continue;
-
-      const double dvdx =
-          (vxtmp - v[j][0]) * delx + (vytmp - v[j][1]) * dely + (vztmp - v[j][2]) * delz;
-      const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, share[i], share[j], dt) : 0.0;
-      const double fpair =
-          squeeze::pair_fpair<KIND, POW>(p, std::sqrt(rsq), radi, radj, dvdx, stop);
-      const double fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
-      fxtmp += fx;
-      fytmp += fy;
-      fztmp += fz;
-      if (NEWTON_PAIR || j < nlocal) {
-        f[j][0] -= fx;
-        f[j][1] -= fy;
-        f[j][2] -= fz;
+    for (int block = 0; block < jnum; block += BLOCK) {
+      const int block_end = block + BLOCK < jnum ? block + BLOCK : jnum;
+      int near = 0;
+      for (int jj = block; jj < block_end; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double delx = xtmp - x[j][0];
+        const double dely = ytmp - x[j][1];
+        const double delz = ztmp - x[j][2];
+        const double rsq = delx * delx + dely * dely + delz * delz;
+        const double reach = radi + radius[j] + row[type[j]].gapcut;
+        near_j[near] = j;
+        near_del[near][0] = delx;
+        near_del[near][1] = dely;
+        near_del[near][2] = delz;
+        near_del[near][3] = rsq;
+        near += rsq <= reach * reach;
       }
-      if (EVFLAG) ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fx, fy, fz, delx, dely, delz);
+
+      for (int k = 0; k < near; k++) {
+        const int j = near_j[k];
+        const double *const del = near_del[k];
+        const double rsq = del[3];
+        const squeeze::PairParams &p = row[type[j]];
+        const double dvdx =
+            (vxtmp - v[j][0]) * del[0] + (vytmp - v[j][1]) * del[1] + (vztmp - v[j][2]) * del[2];
+        const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, share[i], share[j], dt) : 0.0;
+        near_stage[k] = squeeze::pair_fpair_stage<KIND, POW>(p, std::sqrt(rsq), radi, radius[j],
+                                                             dvdx, stop);
+      }
+
+      for (int k = 0; k < near; k++) {
+        const int j = near_j[k];
+        const double *const del = near_del[k];
+        const double fpair = squeeze::pair_force_finish<KIND, POW>(row[type[j]], near_stage[k]);
+        const double fx = del[0] * fpair, fy = del[1] * fpair, fz = del[2] * fpair;
+        fxtmp += fx;
+        fytmp += fy;
+        fztmp += fz;
+        if (NEWTON_PAIR || j < nlocal) {
+          f[j][0] -= fx;
+          f[j][1] -= fy;
+          f[j][2] -= fz;
+        }
+        if (EVFLAG)
+          ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fx, fy, fz, del[0], del[1], del[2]);
+      }
     }
     f[i][0] += fxtmp;
     f[i][1] += fytmp;

@@ -223,7 +223,10 @@ SQUEEZE_FUNCTION double estrin7(const double *k, double t)
       t4 * ((k[4] + k[5] * t) + t2 * (k[6] + k[7] * t));
 }
 
-SQUEEZE_FUNCTION double octave_table(const FilmForm &form, double c)
+// The table cell that holds v = 1 + c, and the local coordinate t in it: f = estrin7(cell, t).
+// nullptr beyond the table (the far field). Apart from octave_table() so that a pair loop can
+// locate the cells of many pairs before it evaluates their polynomials (squeeze_pair.h).
+SQUEEZE_FUNCTION const double *octave_cell(const FilmForm &form, double c, double &t)
 {
   const double v = 1.0 + c;
   std::uint64_t bits;
@@ -232,14 +235,21 @@ SQUEEZE_FUNCTION double octave_table(const FilmForm &form, double c)
   // (1023 << CELL_BITS), since the biased exponent of v >= 1 is 1023 + octave
   constexpr int shift = 52 - octave::CELL_BITS;
   const std::uint64_t cell = (bits >> shift) - (std::uint64_t(1023) << octave::CELL_BITS);
-  if (cell >= static_cast<std::uint64_t>(octave::CELLS)) return octave_far_field(form, c);
+  if (cell >= static_cast<std::uint64_t>(octave::CELLS)) return nullptr;
   // local coordinate in [-1, 1) from the remaining mantissa bits, exactly
   const std::uint64_t frac_bits =
       (bits & ((std::uint64_t(1) << shift) - 1)) | 0x3FF0000000000000ull;
   double frac;
   std::memcpy(&frac, &frac_bits, sizeof frac);    // in [1, 1 + 1/CELLS_PER_OCTAVE)
-  const double t = (2.0 * octave::CELLS_PER_OCTAVE) * (frac - 1.0) - 1.0;
-  return estrin7(form.cells + cell * octave::CELL_STRIDE, t);
+  t = (2.0 * octave::CELLS_PER_OCTAVE) * (frac - 1.0) - 1.0;
+  return form.cells + cell * octave::CELL_STRIDE;
+}
+
+SQUEEZE_FUNCTION double octave_table(const FilmForm &form, double c)
+{
+  double t = 0.0;
+  const double *cell = octave_cell(form, c, t);
+  return cell ? estrin7(cell, t) : octave_far_field(form, c);
 }
 
 SQUEEZE_FUNCTION double paper_a5(const double *A, double c)
@@ -398,23 +408,49 @@ inline PowKind pow_kind_for(double n)
 // V^n B^(n+3) / s0^(2n+1), written as (V w / s0)^n w B^2 with w = B / s0 so that SI inputs for
 // micron particles (B^(n+3) ~ 1e-36, s0^(2n+1) ~ 1e-63) stay in range, with one power.
 // Below vreg the speed law is linear, matched at vreg: V^n -> V vreg^(n-1), so that the damping
-// dF/dV stays finite as V -> 0 for n < 1 (vreg = 0: the plain power law). P must match n.
-// power_table: that of n (FilmForm::power), read for P = TABLE only.
+// dF/dV stays finite as V -> 0 for n < 1 (vreg = 0: the plain power law).
+// geometric_terms() gives the factor as x^n rest; geometric_factor() evaluates it, so that the pair
+// loop can take the power in a later stage (squeeze_pair.h).
+struct GeometricTerms {
+  double x = 0.0;       // the power's argument V w / s0 (vreg in place of V below it)
+  double rest = 0.0;    // w B^2, times V / vreg below vreg
+};
+
+SQUEEZE_FUNCTION GeometricTerms geometric_terms(double speed, double vreg, double B,
+                                                double inv_s0)
+{
+  GeometricTerms terms;
+  const double w = B * inv_s0;
+  const bool linear = speed < vreg;
+  terms.x = (linear ? vreg : speed) * w * inv_s0;
+  terms.rest = w * (B * B);
+  if (linear) terms.rest *= speed / vreg;
+  return terms;
+}
+
+// P must match n. power_table: that of n (FilmForm::power), read for P = TABLE only.
+// inv_s0: 1 / s0, where the caller has it already (the pair loop)
+template <PowKind P = PowKind::GENERAL>
+SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, double B, double s0,
+                                         double inv_s0, const double *power_table)
+{
+  const GeometricTerms terms = geometric_terms(speed, vreg, B, inv_s0);
+  double g = power_n<P>(terms.x, n, power_table) * terms.rest;
+  if (!(g < INFINITY) || (g == 0.0 && speed > 0.0)) {
+    // over- or underflow of an intermediate: the same product in logarithms
+    const double v_law = speed < vreg ? vreg : speed, w = B * inv_s0;
+    g = std::exp(n * (std::log(v_law) + std::log(w) - std::log(s0)) + std::log(w) +
+                 2.0 * std::log(B));
+    if (speed < vreg) g *= speed / vreg;
+  }
+  return g;
+}
+
 template <PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, double B, double s0,
                                          const double *power_table = nullptr)
 {
-  const double inv_s0 = 1.0 / s0;
-  const double w = B * inv_s0;
-  const bool linear = speed < vreg;
-  const double v_law = linear ? vreg : speed;
-  double g = power_n<P>(v_law * w * inv_s0, n, power_table) * w * (B * B);
-  if (!(g < INFINITY) || (g == 0.0 && speed > 0.0)) {
-    // over- or underflow of an intermediate: the same product in logarithms
-    g = std::exp(n * (std::log(v_law) + std::log(w) - std::log(s0)) + std::log(w) +
-                 2.0 * std::log(B));
-  }
-  return linear ? g * (speed / vreg) : g;
+  return geometric_factor<P>(speed, vreg, n, B, s0, 1.0 / s0, power_table);
 }
 
 // Magnitude of the squeeze force (1) for approach speed `speed` >= 0:
@@ -425,6 +461,15 @@ SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, 
                                       const double *power_table = nullptr)
 {
   return prefactor * f * geometric_factor<P>(speed, vreg, n, B, s0, power_table);
+}
+
+// the same with 1 / s0 given
+template <PowKind P = PowKind::GENERAL>
+SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, double vreg,
+                                      double n, double B, double s0, double inv_s0,
+                                      const double *power_table)
+{
+  return prefactor * f * geometric_factor<P>(speed, vreg, n, B, s0, inv_s0, power_table);
 }
 
 /* ----------------------------------------------------------------------

@@ -66,24 +66,59 @@ template <FormKind KIND> SQUEEZE_FUNCTION double pair_film_integral(const FilmFo
   return PairFilmIntegral<KIND>::eval(form, c);
 }
 
-// Effective radius R = 2 R1 R2 / (R1 + R2)
-SQUEEZE_FUNCTION double effective_radius(double radi, double radj)
-{
-  return 2.0 * radi * radj / (radi + radj);
-}
-
-// What a pair's force depends on besides the parameters; filled by pair_force().
+// What a pair's force depends on besides the parameters; filled by pair_film() and pair_force()
 struct PairGeometry {
-  double rinv = 0.0;     // 1 / r
-  double vn = 0.0;       // approach speed, > 0 when the gap closes
-  double gap = 0.0;      // surface gap r - R1 - R2 (negative on overlap)
-  double floor = 0.0;    // gaps are evaluated at no less than this: max(smin, SMIN_FLOOR R)
-  double c = 0.0;        // film parameter f was evaluated at (0: not evaluated, V = 0)
-  int capped = 0;        // 1: vreg auto capped the force at stop_rate |V| (the linear law)
+  double rinv = 0.0;      // 1 / r
+  double vn = 0.0;        // approach speed, > 0 when the gap closes
+  double gap = 0.0;       // surface gap r - R1 - R2 (negative on overlap)
+  double floor = 0.0;     // gaps are evaluated at no less than this: max(smin, SMIN_FLOOR R)
+  double s0 = 0.0;        // the gap the film is evaluated at: max(gap, floor)
+  double inv_s0 = 0.0;    // 1 / s0
+  double B = 0.0;         // film radius
+  double c = 0.0;         // film parameter B^2 / (R s0) (pair_force: 0 where V = 0, not evaluated)
+  int capped = 0;         // 1: vreg auto capped the force at stop_rate |V| (the linear law)
 };
 
-// Signed force magnitude (> 0 repulsive: on approach) for a pair already known to be inside
-// gapcut; r: centre distance, dvdx = (v_i - v_j) . (x_i - x_j). P must match p.n (or GENERAL).
+// The pair's film at centre distance r: every field of geo but vn and capped. The latency of this
+// chain counts more than its number of operations: 1/r and 1/s0 are two divisions that run side
+// by side, not one shared reciprocal that would wait for s0.
+SQUEEZE_FUNCTION void pair_film(const PairParams &p, double r, double radi, double radj,
+                                PairGeometry &geo)
+{
+  geo.rinv = 1.0 / r;
+  const double rsum = radi + radj;
+  const double R = 2.0 * radi * radj / rsum;    // 1/R = 1/(2 R1) + 1/(2 R2)
+  geo.gap = r - rsum;
+  geo.floor = p.smin > SMIN_FLOOR * R ? p.smin : SMIN_FLOOR * R;
+  geo.s0 = geo.gap > geo.floor ? geo.gap : geo.floor;
+  geo.inv_s0 = 1.0 / geo.s0;
+  geo.B = p.film_abs + p.film_rel * R;
+  // film_parameter(B, R, s0) = (B / s0) (B / R); B / R = film_rel for an immersed or ratio film
+  geo.c = (geo.B * geo.inv_s0) * (p.film_abs == 0.0 ? p.film_rel : geo.B / R);
+}
+
+// A pair's force in two stages. The first does everything but the polynomials of f(n, c)'s table
+// cell and of x^n; the second evaluates them and applies sign and cap. pair_force() runs both; the
+// CPU loop runs the first for all of an atom's partners inside gapcut and the second with the
+// forces' scatter, so that the table loads and polynomials of many pairs overlap: both stages one
+// after the other are a chain of about 90 cycles per pair, longer than an out-of-order core can
+// cover with the next pairs' work.
+struct PairForceStage {
+  const double *cell = nullptr;     // f = estrin7(cell, t); nullptr: f is in scale already
+  double t = 0.0;
+  double scale = 0.0;        // the force is scale x^n f, signed: > 0 repulsive (on approach)
+  double cap = INFINITY;     // its magnitude is at most this (vreg auto)
+  double x = 1.0;            // the power's argument (geometric_terms) where pow_in_stage_2(P)
+};
+
+// Where stage 2 takes the power: not for ONE (no power) nor GENERAL (std::pow, for comparisons)
+SQUEEZE_FUNCTION constexpr bool pow_in_stage_2(PowKind P)
+{
+  return P == PowKind::HALF || P == PowKind::THREE_HALVES || P == PowKind::TABLE;
+}
+
+// Stage 1 for a pair already known to be inside gapcut; r: centre distance, dvdx = (v_i - v_j) .
+// (x_i - x_j); fills geo. P must match p.n (or GENERAL).
 // stop_rate = m_eff / dt (stop_rate_for: m_eff of the atoms' mass shares in a packing), used where
 // p.vreg_auto is set: there the force is at most stop_rate |V|, the force that stops the pair's
 // relative motion within one step (alone; in a packing its share of it). That is the
@@ -91,33 +126,83 @@ struct PairGeometry {
 // force per unit V^n at this gap), found without a power: for n < 1, dF/dV = n F / V would
 // otherwise grow without bound as V -> 0 and the plain mode would chatter. V* -> 0 as dt -> 0.
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
+SQUEEZE_FUNCTION PairForceStage pair_force_stage(const PairParams &p, double r, double radi,
+                                                 double radj, double dvdx, PairGeometry &geo,
+                                                 double stop_rate = 0.0)
+{
+  pair_film(p, r, radi, radj, geo);
+  geo.vn = -dvdx * geo.rinv;
+  geo.capped = 0;
+  PairForceStage stage;
+  if (geo.vn == 0.0) {
+    geo.c = 0.0;
+    return stage;
+  }
+  const double speed = std::fabs(geo.vn);
+  // (1) as squeeze_force(): prefactor f(n, c) V^n B^(n+3) / s0^(2n+1); the sign without a branch,
+  // since approach and separation alternate at random from pair to pair
+  double g;
+  if (pow_in_stage_2(P)) {
+    const GeometricTerms terms = geometric_terms(speed, p.vreg, geo.B, geo.inv_s0);
+    g = terms.rest;
+    stage.x = terms.x;
+  } else {
+    g = geometric_factor<P>(speed, p.vreg, p.n, geo.B, geo.s0, geo.inv_s0, p.form.power);
+  }
+  stage.scale = std::copysign(p.prefactor * g, geo.vn);
+  if (p.vreg_auto && stop_rate > 0.0) stage.cap = stop_rate * speed;
+  if (KIND == FormKind::OCTAVE) {
+    stage.cell = octave_cell(p.form, geo.c, stage.t);
+    if (stage.cell) return stage;
+  }
+  stage.scale *= pair_film_integral<KIND>(p.form, geo.c);
+  return stage;
+}
+
+// Stage 2: the signed force; capped: 1 where vreg auto capped it
+template <FormKind KIND, PowKind P = PowKind::GENERAL>
+SQUEEZE_FUNCTION double pair_force_finish(const PairParams &p, const PairForceStage &stage,
+                                          int &capped)
+{
+  const double f = (KIND == FormKind::OCTAVE && stage.cell) ? estrin7(stage.cell, stage.t) : 1.0;
+  double F = std::fabs(stage.scale) * f;
+  if (pow_in_stage_2(P)) {
+    F *= power_n<P>(stage.x, p.n, p.form.power);
+    // over- or underflow of the product (TABLE: or of x^n), as geometric_factor() has it
+    if ((!(F < INFINITY) || F == 0.0) && stage.scale != 0.0)
+      F = std::exp(p.n * std::log(stage.x) + std::log(std::fabs(stage.scale)) + std::log(f));
+  }
+  capped = F > stage.cap;
+  if (capped) F = stage.cap;
+  return std::copysign(F, stage.scale);
+}
+
+template <FormKind KIND, PowKind P = PowKind::GENERAL>
+SQUEEZE_FUNCTION double pair_force_finish(const PairParams &p, const PairForceStage &stage)
+{
+  int capped;
+  return pair_force_finish<KIND, P>(p, stage, capped);
+}
+
+// Stage 1 of pair_fpair(): force and cap divided by r
+template <FormKind KIND, PowKind P = PowKind::GENERAL>
+SQUEEZE_FUNCTION PairForceStage pair_fpair_stage(const PairParams &p, double r, double radi,
+                                                 double radj, double dvdx, double stop_rate = 0.0)
+{
+  PairGeometry geo;
+  PairForceStage stage = pair_force_stage<KIND, P>(p, r, radi, radj, dvdx, geo, stop_rate);
+  stage.scale *= geo.rinv;
+  stage.cap *= geo.rinv;
+  return stage;
+}
+
+// Signed force magnitude (> 0 repulsive: on approach); see pair_force_stage()
+template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, double radj,
                                    double dvdx, PairGeometry &geo, double stop_rate = 0.0)
 {
-  geo.rinv = 1.0 / r;
-  geo.vn = -dvdx * geo.rinv;
-  const double rsum = radi + radj;
-  const double R = effective_radius(radi, radj);    // shares radi + radj with rsum
-  geo.gap = r - rsum;
-  geo.floor = p.smin > SMIN_FLOOR * R ? p.smin : SMIN_FLOOR * R;
-  geo.c = 0.0;
-  if (geo.vn == 0.0) return 0.0;
-  const double s0 = geo.gap > geo.floor ? geo.gap : geo.floor;
-  const double B = p.film_abs + p.film_rel * R;
-  // c = film_parameter(B, R, s0); 1/s0 is shared with geometric_factor() (the same expression, so
-  // the compiler computes it once): four divisions per pair in all
-  const double inv_s0 = 1.0 / s0;
-  geo.c = (B * inv_s0) * (B / R);
-  const double f = pair_film_integral<KIND>(p.form, geo.c);
-  const double speed = std::fabs(geo.vn);
-  double F = squeeze_force<P>(p.prefactor, f, speed, p.vreg, p.n, B, s0, p.form.power);
-  geo.capped = 0;
-  if (p.vreg_auto && stop_rate > 0.0 && F > stop_rate * speed) {
-    F = stop_rate * speed;
-    geo.capped = 1;
-  }
-  // the sign without a branch: approach and separation alternate at random from pair to pair
-  return std::copysign(F, geo.vn);
+  const PairForceStage stage = pair_force_stage<KIND, P>(p, r, radi, radj, dvdx, geo, stop_rate);
+  return pair_force_finish<KIND, P>(p, stage, geo.capped);
 }
 
 // fpair such that the force on i is fpair * (x_i - x_j): the plain force
@@ -125,8 +210,7 @@ template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, double radj,
                                    double dvdx, double stop_rate = 0.0)
 {
-  PairGeometry geo;
-  return pair_force<KIND, P>(p, r, radi, radj, dvdx, geo, stop_rate) * geo.rinv;
+  return pair_force_finish<KIND, P>(p, pair_fpair_stage<KIND, P>(p, r, radi, radj, dvdx, stop_rate));
 }
 
 // The cap of vreg auto for pair_force(), computed only where the pair's parameters ask for it:
@@ -197,17 +281,11 @@ template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, double radi,
                                                 double radj, PairGeometry &geo)
 {
-  geo.rinv = 1.0 / r;
+  pair_film(p, r, radi, radj, geo);
   geo.vn = 0.0;
-  const double R = effective_radius(radi, radj);
-  geo.gap = r - (radi + radj);
-  geo.floor = p.smin > SMIN_FLOOR * R ? p.smin : SMIN_FLOOR * R;
-  const double s0 = geo.gap > geo.floor ? geo.gap : geo.floor;
-  const double B = p.film_abs + p.film_rel * R;
-  // c as pair_force() has it, 1 / s0 shared with geometric_factor()
-  const double inv_s0 = 1.0 / s0;
-  const double f = pair_film_integral<KIND>(p.form, (B * inv_s0) * (B / R));
-  return squeeze_force<P>(p.prefactor, f, 1.0, 0.0, p.n, B, s0, p.form.power);
+  const double f = pair_film_integral<KIND>(p.form, geo.c);
+  return squeeze_force<P>(p.prefactor, f, 1.0, 0.0, p.n, geo.B, geo.s0, geo.inv_s0,
+                          p.form.power);
 }
 
 // Stable mode: the reduced mass that scales a pair's guard and Newton cap; a held atom (infinite

@@ -2,6 +2,7 @@
    (R1 != R2), film radius and ratio, gap floor, overlap, sign; damping at V = 0 for every n.
    SPDX-License-Identifier: GPL-2.0-or-later */
 #include "test_helpers.h"
+#include "squeeze_dispatch.h"
 #include "squeeze_pair.h"
 
 #include <gtest/gtest.h>
@@ -139,6 +140,46 @@ TEST(Pair, OctaveKernelAgreesWithTheTypedOutForce) {
       EXPECT_LE(rel_err(fpair * k.r, eq1_force_on_i(k)), 1e-12) << "n=" << n << " s=" << s;
     }
   }
+}
+
+// The loop's two stages with the power each n takes (stage 2: sqrt, x sqrt x, the per-n table),
+// against eq. (1) in logarithms, typed out here: speeds 1e-12 to 1e6, gaps from the 1e-9 R floor
+// to 0.5 R, micron spheres in SI units, and spheres of 1e140 whose x^n is below the double range
+// while the force is not (stage 2's logarithms)
+TEST(Pair, EveryPowerAgreesWithEquationOneInLogarithms) {
+  auto logs_force = [](const Case &k, double R, double s0) {
+    const double V = std::fabs(k.vrel), c = R / s0;    // immersed: B = R
+    const double pre = std::pow((2.0 * k.n + 1.0) / k.n, k.n);
+    return std::exp(std::log(2.0 * MY_PI * k.K * pre) + k.n * std::log(V) +
+                    (k.n + 3.0) * std::log(R) - (2.0 * k.n + 1.0) * std::log(s0) +
+                    std::log(film_integral_reference(k.n, c)));
+  };
+  auto check = [&](double n, auto pow_tag) {
+    constexpr PowKind P = decltype(pow_tag)::value;
+    const auto store = squeeze_test::octave_form(n);
+    auto one = [&](double a, double gap, double V, double K) {
+      const Case k{a, a, 2.0 * a + gap, n, K, 0.0, -V, FilmMode::IMMERSED, 0.0};
+      PairParams p = params_for(k, store.form);
+      p.gapcut = INFINITY;
+      const double fpair = pair_fpair<FormKind::OCTAVE, P>(p, k.r, a, a, k.vrel * k.r);
+      const double s = k.r - 2.0 * a;    // the gap the pair sees (exact: Sterbenz)
+      const double s0 = s > 1e-9 * a ? s : 1e-9 * a;
+      EXPECT_LE(rel_err(fpair * k.r, logs_force(k, a, s0)), 2e-12)
+          << "n=" << n << " a=" << a << " gap=" << gap << " V=" << V;
+    };
+    for (double V : {1e-12, 1e-6, 0.3, 1e6})
+      for (double gap_over_a : {0.0, 1e-9, 1e-5, 1e-2, 0.5}) {
+        one(1.0, gap_over_a, V, 1.3);               // reduced units
+        one(1e-6, 1e-6 * gap_over_a, V, 1e-3);     // micron spheres in water-like SI units
+      }
+    // x^n = (V / (1e-9)^2 / 1e140)^n under 1e-308 for n = 2.2, the force about 1e-70
+    if (n > 2.0) one(1e140, 0.0, 1e-30, 1.0);
+  };
+  check(0.35, PowTag<PowKind::TABLE>());
+  check(0.5, PowTag<PowKind::HALF>());
+  check(1.0, PowTag<PowKind::ONE>());
+  check(1.5, PowTag<PowKind::THREE_HALVES>());
+  check(2.2, PowTag<PowKind::TABLE>());
 }
 
 TEST(Pair, DampingCoefficientAtRestForEveryN) {

@@ -3,7 +3,8 @@
    SPDX-License-Identifier: GPL-2.0-or-later
 
    Thin Kokkos glue: parsing, coefficients, restart and single() are the CPU class's; the pair
-   force is squeeze::pair_fpair<KIND>() from squeeze_pair.h, the same call the CPU style makes.
+   force is squeeze::pair_fpair<KIND>() from squeeze_pair.h, the same two stages the CPU loop runs
+   (there in blocks of partners, here one pair after the other per thread).
    What this file adds: device copies of the per-type-pair PairParams (k_params) and of the OCTAVE
    tables they point to, and one functor templated on form x neighbour-list flavour x newton x
    virial x scatter method, chosen once per compute().
