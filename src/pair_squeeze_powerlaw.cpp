@@ -4,7 +4,8 @@
 
    The physics is in squeeze_core.h and squeeze_pair.h; this file parses commands, hoists the
    per-type-pair constants into squeeze::PairParams (init_one) and dispatches once per compute()
-   to a loop templated on the evaluation form, the virial flag and newton. The diagnostics are in
+   to a loop templated on the evaluation form, the virial flag and newton, whose body is
+   squeeze::partner_forces() (squeeze_pair_loop.h), as the Kokkos style's is. The diagnostics are in
    pair_squeeze_powerlaw_diagnostics.cpp, the coefficient, restart and data files in
    pair_squeeze_powerlaw_files.cpp; the stable mode is its fix's (fix_squeeze_stable.h).
 ------------------------------------------------------------------------- */
@@ -25,6 +26,7 @@
 #include "neighbor.h"
 #include "squeeze_compat.h"
 #include "squeeze_dispatch.h"
+#include "squeeze_pair_loop.h"
 #include "update.h"
 #include "utils.h"
 
@@ -157,88 +159,58 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
 template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
 void PairSqueezePowerlaw::eval()
 {
-  const double dt = update->dt;
-  const double *const *const x = atom->x;
-  const double *const *const v = atom->v;
-  double *const *const f = atom->f;
-  const double *const radius = atom->radius;
-  const int *const type = atom->type;
-  const int nlocal = atom->nlocal;
   const int inum = list->inum;
   const int *const ilist = list->ilist;
   const int *const numneigh = list->numneigh;
   int *const *const firstneigh = list->firstneigh;
-  const squeeze::PairParams *const par = params.data();
   const int stride = atom_ntypes + 1;
-  const double *const share = shares.data();    // counted by compute() where vreg auto is used
 
-  // An atom's partners in blocks: the in-range test for the block without a branch, then stage 1
-  // of the force (squeeze_pair.h) for those inside gapcut, then stage 2 with the scatter.
-  constexpr int BLOCK = 64;
-  int near_j[BLOCK];
-  double near_del[BLOCK][4];    // x_i - x_j, |x_i - x_j|^2
-  squeeze::PairForceStage near_stage[BLOCK];
+  // atom i's partners as squeeze::partner_forces() reads them (squeeze_pair_loop.h)
+  struct Partners {
+    PairSqueezePowerlaw *pair;
+    const double *const *xs, *const *vs;
+    double *const *fs;
+    const double *radii, *share;
+    const int *types;
+    const int *jlist;
+    const squeeze::PairParams *row;
+    int i, nlocal;
+    double dt;
+
+    int j(int jj) const { return jlist[jj] & NEIGHMASK; }
+    double x(int j, int d) const { return xs[j][d]; }
+    double v(int j, int d) const { return vs[j][d]; }
+    double radius(int j) const { return radii[j]; }
+    const squeeze::PairParams &params(int j) const { return row[types[j]]; }
+    double stop_rate(const squeeze::PairParams &p, int j) const
+    {
+      return p.vreg_auto ? squeeze::stop_rate_for(p, share[i], share[j], dt) : 0.0;
+    }
+    void add(int j, const double *fij, const double *del) const
+    {
+      if (NEWTON_PAIR || j < nlocal) {
+        fs[j][0] -= fij[0];
+        fs[j][1] -= fij[1];
+        fs[j][2] -= fij[2];
+      }
+      if (EVFLAG)
+        pair->ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fij[0], fij[1], fij[2], del[0],
+                           del[1], del[2]);
+    }
+  };
+  // shares: counted by compute() where vreg auto is used
+  Partners partners{this,          atom->x,    atom->v, atom->f, atom->radius,
+                    shares.data(), atom->type, nullptr, nullptr, 0,
+                    atom->nlocal,  update->dt};
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
-    const double xtmp = x[i][0], ytmp = x[i][1], ztmp = x[i][2];
-    const double vxtmp = v[i][0], vytmp = v[i][1], vztmp = v[i][2];
-    const double radi = radius[i];
-    const squeeze::PairParams *const row = par + type[i] * stride;
-    const int *const jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    double fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
-
-    for (int block = 0; block < jnum; block += BLOCK) {
-      const int block_end = block + BLOCK < jnum ? block + BLOCK : jnum;
-      int near = 0;
-      for (int jj = block; jj < block_end; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        const double delx = xtmp - x[j][0];
-        const double dely = ytmp - x[j][1];
-        const double delz = ztmp - x[j][2];
-        const double rsq = delx * delx + dely * dely + delz * delz;
-        const double reach = radi + radius[j] + row[type[j]].gapcut;
-        near_j[near] = j;
-        near_del[near][0] = delx;
-        near_del[near][1] = dely;
-        near_del[near][2] = delz;
-        near_del[near][3] = rsq;
-        near += rsq <= reach * reach;
-      }
-
-      for (int k = 0; k < near; k++) {
-        const int j = near_j[k];
-        const double *const del = near_del[k];
-        const double rsq = del[3];
-        const squeeze::PairParams &p = row[type[j]];
-        const double dvdx =
-            (vxtmp - v[j][0]) * del[0] + (vytmp - v[j][1]) * del[1] + (vztmp - v[j][2]) * del[2];
-        const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, share[i], share[j], dt) : 0.0;
-        near_stage[k] = squeeze::pair_fpair_stage<KIND, POW>(p, std::sqrt(rsq), radi, radius[j],
-                                                             dvdx, stop);
-      }
-
-      for (int k = 0; k < near; k++) {
-        const int j = near_j[k];
-        const double *const del = near_del[k];
-        const double fpair = squeeze::pair_force_finish<KIND, POW>(row[type[j]], near_stage[k]);
-        const double fx = del[0] * fpair, fy = del[1] * fpair, fz = del[2] * fpair;
-        fxtmp += fx;
-        fytmp += fy;
-        fztmp += fz;
-        if (NEWTON_PAIR || j < nlocal) {
-          f[j][0] -= fx;
-          f[j][1] -= fy;
-          f[j][2] -= fz;
-        }
-        if (EVFLAG)
-          ev_tally_xyz(i, j, nlocal, NEWTON_PAIR, 0.0, 0.0, fx, fy, fz, del[0], del[1], del[2]);
-      }
-    }
-    f[i][0] += fxtmp;
-    f[i][1] += fytmp;
-    f[i][2] += fztmp;
+    partners.i = i;
+    partners.jlist = firstneigh[i];
+    partners.row = params.data() + atom->type[i] * stride;
+    const double *const xi = atom->x[i], *const vi = atom->v[i];
+    squeeze::partner_forces<KIND, POW, 64>(partners, xi[0], xi[1], xi[2], vi[0], vi[1], vi[2],
+                                           atom->radius[i], numneigh[i], atom->f[i]);
   }
 }
 

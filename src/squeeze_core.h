@@ -32,6 +32,18 @@
 #define SQUEEZE_FUNCTION inline
 #endif
 
+// A loop body that must be inlined into each caller's loop (a call per atom costs more than a
+// dilute atom's pairs)
+#if defined(KOKKOS_FORCEINLINE_FUNCTION)
+#define SQUEEZE_FORCEINLINE_FUNCTION KOKKOS_FORCEINLINE_FUNCTION
+#elif defined(KOKKOS_INLINE_FUNCTION)
+#define SQUEEZE_FORCEINLINE_FUNCTION KOKKOS_INLINE_FUNCTION
+#elif defined(__GNUC__)
+#define SQUEEZE_FORCEINLINE_FUNCTION inline __attribute__((always_inline))
+#else
+#define SQUEEZE_FORCEINLINE_FUNCTION inline
+#endif
+
 namespace squeeze {
 
 static constexpr double PI = 3.14159265358979323846;        // pi

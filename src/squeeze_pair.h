@@ -103,12 +103,14 @@ SQUEEZE_FUNCTION void pair_film(const PairParams &p, double r, double radi, doub
 // forces' scatter, so that the table loads and polynomials of many pairs overlap: both stages one
 // after the other are a chain of about 90 cycles per pair, longer than an out-of-order core can
 // cover with the next pairs' work.
+// Plain data without initializers (pair_force_stage() sets every field), so that the loop's
+// block of them costs nothing to declare.
 struct PairForceStage {
-  const double *cell = nullptr;     // f = estrin7(cell, t); nullptr: f is in scale already
-  double t = 0.0;
-  double scale = 0.0;        // the force is scale x^n f, signed: > 0 repulsive (on approach)
-  double cap = INFINITY;     // its magnitude is at most this (vreg auto)
-  double x = 1.0;            // the power's argument (geometric_terms) where pow_in_stage_2(P)
+  const double *cell;    // f = estrin7(cell, t); nullptr: f is in scale already
+  double t;
+  double scale;          // the force is scale x^n f, signed: > 0 repulsive (on approach)
+  double cap;            // its magnitude is at most this (vreg auto)
+  double x;              // the power's argument (geometric_terms) where pow_in_stage_2(P)
 };
 
 // Where stage 2 takes the power: not for ONE (no power) nor GENERAL (std::pow, for comparisons)
@@ -133,7 +135,7 @@ SQUEEZE_FUNCTION PairForceStage pair_force_stage(const PairParams &p, double r, 
   pair_film(p, r, radi, radj, geo);
   geo.vn = -dvdx * geo.rinv;
   geo.capped = 0;
-  PairForceStage stage;
+  PairForceStage stage = {nullptr, 0.0, 0.0, INFINITY, 1.0};
   if (geo.vn == 0.0) {
     geo.c = 0.0;
     return stage;

@@ -5,8 +5,8 @@
    Follows LAMMPS's KOKKOS conventions (pair_gran_hooke_history_kokkos.cpp, pair_lj_cut_kokkos.cpp):
    AtomKokkos views with sync/modified by datamask, the neighbour request adjusted after the CPU
    class made it, forces and per-atom virial scattered as NeedDup / AtomicDup choose, per-atom
-   virial in a DualView, fdotr virial for half lists. Only public Kokkos API. The physics is
-   squeeze::pair_fpair<KIND>(), the CPU loop's two stages, on the same PairParams, copied to the device once per
+   virial in a DualView, fdotr virial for half lists. Only public Kokkos API. The loop body is
+   the CPU style's, squeeze::partner_forces(), on the same PairParams, copied to the device once per
    init_one() (restart, run, fix adapt).
 ------------------------------------------------------------------------- */
 

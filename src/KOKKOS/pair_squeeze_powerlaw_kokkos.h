@@ -3,8 +3,8 @@
    SPDX-License-Identifier: GPL-2.0-or-later
 
    Thin Kokkos glue: parsing, coefficients, restart and single() are the CPU class's; the pair
-   force is squeeze::pair_fpair<KIND>() from squeeze_pair.h, the same two stages the CPU loop runs
-   (there in blocks of partners, here one pair after the other per thread).
+   loop over an atom's partners is squeeze::partner_forces() (squeeze_pair_loop.h), the CPU style's
+   loop body: in blocks of partners on the host, one partner at a time on a GPU.
    What this file adds: device copies of the per-type-pair PairParams (k_params) and of the OCTAVE
    tables they point to, and one functor templated on form x neighbour-list flavour x newton x
    virial x scatter method, chosen once per compute().
@@ -32,9 +32,11 @@ PairStyle(squeeze/powerlaw/kk/host,PairSqueezePowerlawKokkos<LMPHostType>);
 #include "pair_kokkos.h"
 
 #include "pair_squeeze_powerlaw.h"
+#include "squeeze_pair_loop.h"
 
 #include <Kokkos_ScatterView.hpp>
 
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -101,6 +103,43 @@ struct PairSqueezePowerlawKernel {
   KOKKOS_INLINE_FUNCTION
   void operator()(const int ii, EV_FLOAT &ev) const { pair_loop(ii, ev); }
 
+  // atom i's partners as squeeze::partner_forces() reads them (squeeze_pair_loop.h)
+  template <class ForceAccess> struct Partners {
+    const PairSqueezePowerlawKernel &kernel;
+    ForceAccess &a_f;    // not copyable
+    EV_FLOAT &ev;
+    int i, itype;
+
+    KOKKOS_INLINE_FUNCTION int j(int jj) const { return kernel.d_neighbors(i, jj) & NEIGHMASK; }
+    KOKKOS_INLINE_FUNCTION double x(int j, int d) const { return kernel.x(j, d); }
+    KOKKOS_INLINE_FUNCTION double v(int j, int d) const { return kernel.v(j, d); }
+    KOKKOS_INLINE_FUNCTION double radius(int j) const { return kernel.radius[j]; }
+    KOKKOS_INLINE_FUNCTION const squeeze::PairParams &params(int j) const
+    {
+      return kernel.params(itype, kernel.type[j]);
+    }
+    KOKKOS_INLINE_FUNCTION double stop_rate(const squeeze::PairParams &p, int j) const
+    {
+      return p.vreg_auto ? squeeze::stop_rate_for(p, kernel.shares[i], kernel.shares[j], kernel.dt)
+                         : 0.0;
+    }
+    KOKKOS_INLINE_FUNCTION void add(int j, const double *fij, const double *del) const
+    {
+      if (NEIGHFLAG != FULL && (NEWTON_PAIR || j < kernel.nlocal)) {
+        a_f(j, 0) -= fij[0];
+        a_f(j, 1) -= fij[1];
+        a_f(j, 2) -= fij[2];
+      }
+      if (EVFLAG) kernel.tally(ev, i, j, fij[0], fij[1], fij[2], del[0], del[1], del[2]);
+    }
+  };
+
+  // partners in blocks on the host (squeeze_pair_loop.h); a GPU thread takes one at a time
+  static constexpr int BLOCK =
+      std::is_same<typename DeviceType::execution_space, Kokkos::DefaultHostExecutionSpace>::value
+      ? 64
+      : 1;
+
   KOKKOS_INLINE_FUNCTION
   void pair_loop(const int ii, EV_FLOAT &ev) const
   {
@@ -108,42 +147,13 @@ struct PairSqueezePowerlawKernel {
     auto a_f = v_f.template access<Atomic_t>();
 
     const int i = d_ilist[ii];
-    const X_FLOAT xtmp = x(i, 0), ytmp = x(i, 1), ztmp = x(i, 2);
-    const V_FLOAT vxtmp = v(i, 0), vytmp = v(i, 1), vztmp = v(i, 2);
-    const double radi = radius[i];
-    const int itype = type[i];
-    const int jnum = d_numneigh[i];
-    F_FLOAT fxtmp = 0.0, fytmp = 0.0, fztmp = 0.0;
-
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = d_neighbors(i, jj) & NEIGHMASK;
-      const X_FLOAT delx = xtmp - x(j, 0);
-      const X_FLOAT dely = ytmp - x(j, 1);
-      const X_FLOAT delz = ztmp - x(j, 2);
-      const X_FLOAT rsq = delx * delx + dely * dely + delz * delz;
-      const squeeze::PairParams &p = params(itype, type[j]);
-      const double radj = radius[j];
-      const double reach = radi + radj + p.gapcut;
-      if (rsq > reach * reach) continue;
-
-      const double dvdx =
-          (vxtmp - v(j, 0)) * delx + (vytmp - v(j, 1)) * dely + (vztmp - v(j, 2)) * delz;
-      const double stop = p.vreg_auto ? squeeze::stop_rate_for(p, shares[i], shares[j], dt) : 0.0;
-      const double fpair = squeeze::pair_fpair<KIND, POW>(p, sqrt(rsq), radi, radj, dvdx, stop);
-      const F_FLOAT fx = delx * fpair, fy = dely * fpair, fz = delz * fpair;
-      fxtmp += fx;
-      fytmp += fy;
-      fztmp += fz;
-      if (NEIGHFLAG != FULL && (NEWTON_PAIR || j < nlocal)) {
-        a_f(j, 0) -= fx;
-        a_f(j, 1) -= fy;
-        a_f(j, 2) -= fz;
-      }
-      if (EVFLAG) tally(ev, i, j, fx, fy, fz, delx, dely, delz);
-    }
-    a_f(i, 0) += fxtmp;
-    a_f(i, 1) += fytmp;
-    a_f(i, 2) += fztmp;
+    const Partners<decltype(a_f)> partners{*this, a_f, ev, i, type[i]};
+    double fi[3] = {0.0, 0.0, 0.0};
+    squeeze::partner_forces<KIND, POW, BLOCK>(partners, x(i, 0), x(i, 1), x(i, 2), v(i, 0),
+                                              v(i, 1), v(i, 2), radius[i], d_numneigh[i], fi);
+    a_f(i, 0) += fi[0];
+    a_f(i, 1) += fi[1];
+    a_f(i, 2) += fi[2];
   }
 
   // Virial of one pair, as Pair::ev_tally_xyz of the CPU style: full lists see each pair twice
