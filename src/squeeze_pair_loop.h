@@ -9,8 +9,8 @@
    The partners go in blocks of BLOCK: first the in-range test of the whole block without a
    branch (in a dilute suspension it is a coin toss per pair), then stage 1 of the force
    (squeeze_pair.h) for the partners inside gapcut, then stage 2 with the scatter. A block lets
-   the out-of-order core overlap the stages of many pairs; BLOCK = 1 is the plain loop, for GPU
-   threads, whose registers would not hold a block.
+   the out-of-order core overlap the stages of many pairs; BLOCK = 1 is the plain loop, pair after
+   pair, for GPU threads, whose registers would not hold a block.
 
    Partners provides, for atom i and its neighbour list:
      int j(int jj)                          the jj-th neighbour, NEIGHMASK applied
@@ -32,51 +32,90 @@ namespace squeeze {
 // The force on atom i (position xi, velocity vi, radius radi) from its jnum partners, added to
 // fi; every pair's force goes to partners.add(). Partners, xi and vi are taken by value: local
 // copies that no store of a force can alias, so that they stay in registers.
-template <FormKind KIND, PowKind P, int BLOCK, class Partners>
-SQUEEZE_FORCEINLINE_FUNCTION void partner_forces(const Partners partners, const double xi0, const double xi1,
-                                     const double xi2, const double vi0, const double vi1,
-                                     const double vi2, double radi, int jnum, double *fi)
-{
-  const double xi[3] = {xi0, xi1, xi2}, vi[3] = {vi0, vi1, vi2};
-  double sum[3] = {0.0, 0.0, 0.0};
-  // local arrays, which no access through the atoms' pointers can alias; PairForceStage is
-  // trivially constructible, so they cost nothing until written
-  int near_j[BLOCK];
-  double near_del[BLOCK][4];    // x_i - x_j, |x_i - x_j|^2
-  PairForceStage near_stage[BLOCK];
+template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
+  template <class Partners>
+  SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners partners, const double *xi,
+                                               const double *vi, double radi, int jnum,
+                                               double *sum)
+  {
+    // local arrays, which no access through the atoms' pointers can alias; PairForceStage is
+    // trivially constructible, so they cost nothing until written
+    int near_j[BLOCK];
+    double near_del[BLOCK][4];    // x_i - x_j, |x_i - x_j|^2
+    PairForceStage near_stage[BLOCK];
 
-  for (int block = 0; block < jnum; block += BLOCK) {
-    const int block_end = block + BLOCK < jnum ? block + BLOCK : jnum;
-    int near = 0;
-    for (int jj = block; jj < block_end; jj++) {
-      const int j = partners.j(jj);
-      double *const del = near_del[near];
-      for (int d = 0; d < 3; d++) del[d] = xi[d] - partners.x(j, d);
-      del[3] = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-      const double reach = radi + partners.radius(j) + partners.params(j).gapcut;
-      near_j[near] = j;
-      near += del[3] <= reach * reach;
+    for (int block = 0; block < jnum; block += BLOCK) {
+      const int block_end = block + BLOCK < jnum ? block + BLOCK : jnum;
+      int near = 0;
+      for (int jj = block; jj < block_end; jj++) {
+        const int j = partners.j(jj);
+        double *const del = near_del[near];
+        for (int d = 0; d < 3; d++) del[d] = xi[d] - partners.x(j, d);
+        del[3] = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+        const double reach = radi + partners.radius(j) + partners.params(j).gapcut;
+        near_j[near] = j;
+        near += del[3] <= reach * reach;
+      }
+
+      for (int k = 0; k < near; k++) {
+        const int j = near_j[k];
+        const double *const del = near_del[k];
+        const PairParams &p = partners.params(j);
+        double dvdx = 0.0;
+        for (int d = 0; d < 3; d++) dvdx += (vi[d] - partners.v(j, d)) * del[d];
+        near_stage[k] = pair_fpair_stage<KIND, P>(p, std::sqrt(del[3]), radi, partners.radius(j),
+                                                  dvdx, partners.stop_rate(p, j));
+      }
+
+      for (int k = 0; k < near; k++) {
+        const int j = near_j[k];
+        const double *const del = near_del[k];
+        const double fpair = pair_force_finish<KIND, P>(partners.params(j), near_stage[k]);
+        const double f[3] = {del[0] * fpair, del[1] * fpair, del[2] * fpair};
+        for (int d = 0; d < 3; d++) sum[d] += f[d];
+        partners.add(j, f, del);
+      }
     }
+  }
+};
 
-    for (int k = 0; k < near; k++) {
-      const int j = near_j[k];
-      const double *const del = near_del[k];
+// one partner at a time (GPU threads): no arrays, which would live in local memory
+template <FormKind KIND, PowKind P> struct PartnerLoop<KIND, P, 1> {
+  template <class Partners>
+  SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners partners, const double *xi,
+                                               const double *vi, double radi, int jnum,
+                                               double *sum)
+  {
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = partners.j(jj);
+      double del[3];
+      for (int d = 0; d < 3; d++) del[d] = xi[d] - partners.x(j, d);
+      const double rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
       const PairParams &p = partners.params(j);
+      const double radj = partners.radius(j);
+      const double reach = radi + radj + p.gapcut;
+      if (rsq > reach * reach) continue;
       double dvdx = 0.0;
       for (int d = 0; d < 3; d++) dvdx += (vi[d] - partners.v(j, d)) * del[d];
-      near_stage[k] = pair_fpair_stage<KIND, P>(p, std::sqrt(del[3]), radi, partners.radius(j),
-                                                dvdx, partners.stop_rate(p, j));
-    }
-
-    for (int k = 0; k < near; k++) {
-      const int j = near_j[k];
-      const double *const del = near_del[k];
-      const double fpair = pair_force_finish<KIND, P>(partners.params(j), near_stage[k]);
+      const double fpair =
+          pair_fpair<KIND, P>(p, std::sqrt(rsq), radi, radj, dvdx, partners.stop_rate(p, j));
       const double f[3] = {del[0] * fpair, del[1] * fpair, del[2] * fpair};
       for (int d = 0; d < 3; d++) sum[d] += f[d];
       partners.add(j, f, del);
     }
   }
+};
+
+template <FormKind KIND, PowKind P, int BLOCK, class Partners>
+SQUEEZE_FORCEINLINE_FUNCTION void partner_forces(const Partners partners, const double xi0,
+                                                 const double xi1, const double xi2,
+                                                 const double vi0, const double vi1,
+                                                 const double vi2, double radi, int jnum,
+                                                 double *fi)
+{
+  const double xi[3] = {xi0, xi1, xi2}, vi[3] = {vi0, vi1, vi2};
+  double sum[3] = {0.0, 0.0, 0.0};
+  PartnerLoop<KIND, P, BLOCK>::run(partners, xi, vi, radi, jnum, sum);
   for (int d = 0; d < 3; d++) fi[d] += sum[d];
 }
 

@@ -108,7 +108,8 @@ struct PairSqueezePowerlawKernel {
     const PairSqueezePowerlawKernel &kernel;
     ForceAccess &a_f;    // not copyable
     EV_FLOAT &ev;
-    int i, itype;
+    int i;
+    const squeeze::PairParams *row;    // params(itype, 0): the view is LayoutRight
 
     KOKKOS_INLINE_FUNCTION int j(int jj) const { return kernel.d_neighbors(i, jj) & NEIGHMASK; }
     KOKKOS_INLINE_FUNCTION double x(int j, int d) const { return kernel.x(j, d); }
@@ -116,7 +117,7 @@ struct PairSqueezePowerlawKernel {
     KOKKOS_INLINE_FUNCTION double radius(int j) const { return kernel.radius[j]; }
     KOKKOS_INLINE_FUNCTION const squeeze::PairParams &params(int j) const
     {
-      return kernel.params(itype, kernel.type[j]);
+      return row[kernel.type[j]];
     }
     KOKKOS_INLINE_FUNCTION double stop_rate(const squeeze::PairParams &p, int j) const
     {
@@ -147,7 +148,7 @@ struct PairSqueezePowerlawKernel {
     auto a_f = v_f.template access<Atomic_t>();
 
     const int i = d_ilist[ii];
-    const Partners<decltype(a_f)> partners{*this, a_f, ev, i, type[i]};
+    const Partners<decltype(a_f)> partners{*this, a_f, ev, i, &params(type[i], 0)};
     double fi[3] = {0.0, 0.0, 0.0};
     squeeze::partner_forces<KIND, POW, BLOCK>(partners, x(i, 0), x(i, 1), x(i, 2), v(i, 0),
                                               v(i, 1), v(i, 2), radius[i], d_numneigh[i], fi);
