@@ -466,22 +466,22 @@ SQUEEZE_FUNCTION double geometric_factor(double speed, double vreg, double n, do
 }
 
 // Magnitude of the squeeze force (1) for approach speed `speed` >= 0:
-// prefactor = force_prefactor(K, n), f = f(n, c) with c = film_parameter(B, R, s0)
-template <PowKind P = PowKind::GENERAL>
-SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, double vreg,
-                                      double n, double B, double s0,
-                                      const double *power_table = nullptr)
-{
-  return prefactor * f * geometric_factor<P>(speed, vreg, n, B, s0, power_table);
-}
-
-// the same with 1 / s0 given
+// prefactor = force_prefactor(K, n), f = f(n, c) with c = film_parameter(B, R, s0);
+// inv_s0 = 1 / s0, where the caller has it already
 template <PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, double vreg,
                                       double n, double B, double s0, double inv_s0,
                                       const double *power_table)
 {
   return prefactor * f * geometric_factor<P>(speed, vreg, n, B, s0, inv_s0, power_table);
+}
+
+template <PowKind P = PowKind::GENERAL>
+SQUEEZE_FUNCTION double squeeze_force(double prefactor, double f, double speed, double vreg,
+                                      double n, double B, double s0,
+                                      const double *power_table = nullptr)
+{
+  return squeeze_force<P>(prefactor, f, speed, vreg, n, B, s0, 1.0 / s0, power_table);
 }
 
 /* ----------------------------------------------------------------------

@@ -29,12 +29,42 @@
 
 namespace squeeze {
 
-// The force on atom i (position xi, velocity vi, radius radi) from its jnum partners, added to
-// fi; every pair's force goes to partners.add(). Partners, xi and vi are taken by value: local
-// copies that no store of a force can alias, so that they stay in registers.
+// The parts of one pair that both loops below share
+namespace partner {
+  // del = x_i - x_j; returns |del|^2
+  template <class Partners>
+  SQUEEZE_FORCEINLINE_FUNCTION double offset(const Partners &partners, const double *xi, int j,
+                                             double *del)
+  {
+    for (int d = 0; d < 3; d++) del[d] = xi[d] - partners.x(j, d);
+    return del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+  }
+
+  // (v_i - v_j) . del
+  template <class Partners>
+  SQUEEZE_FORCEINLINE_FUNCTION double approach(const Partners &partners, const double *vi, int j,
+                                               const double *del)
+  {
+    double dvdx = 0.0;
+    for (int d = 0; d < 3; d++) dvdx += (vi[d] - partners.v(j, d)) * del[d];
+    return dvdx;
+  }
+
+  // the force fpair del on i: into sum, and to partners.add()
+  template <class Partners>
+  SQUEEZE_FORCEINLINE_FUNCTION void add(const Partners &partners, int j, const double *del,
+                                        double fpair, double *sum)
+  {
+    const double f[3] = {del[0] * fpair, del[1] * fpair, del[2] * fpair};
+    for (int d = 0; d < 3; d++) sum[d] += f[d];
+    partners.add(j, f, del);
+  }
+}    // namespace partner
+
+// Blocks of BLOCK partners (the host)
 template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
   template <class Partners>
-  SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners partners, const double *xi,
+  SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners &partners, const double *xi,
                                                const double *vi, double radi, int jnum,
                                                double *sum)
   {
@@ -50,8 +80,7 @@ template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
       for (int jj = block; jj < block_end; jj++) {
         const int j = partners.j(jj);
         double *const del = near_del[near];
-        for (int d = 0; d < 3; d++) del[d] = xi[d] - partners.x(j, d);
-        del[3] = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+        del[3] = partner::offset(partners, xi, j, del);
         const double reach = radi + partners.radius(j) + partners.params(j).gapcut;
         near_j[near] = j;
         near += del[3] <= reach * reach;
@@ -61,51 +90,46 @@ template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
         const int j = near_j[k];
         const double *const del = near_del[k];
         const PairParams &p = partners.params(j);
-        double dvdx = 0.0;
-        for (int d = 0; d < 3; d++) dvdx += (vi[d] - partners.v(j, d)) * del[d];
         near_stage[k] = pair_fpair_stage<KIND, P>(p, std::sqrt(del[3]), radi, partners.radius(j),
-                                                  dvdx, partners.stop_rate(p, j));
+                                                  partner::approach(partners, vi, j, del),
+                                                  partners.stop_rate(p, j));
       }
 
       for (int k = 0; k < near; k++) {
         const int j = near_j[k];
-        const double *const del = near_del[k];
         const double fpair = pair_force_finish<KIND, P>(partners.params(j), near_stage[k]);
-        const double f[3] = {del[0] * fpair, del[1] * fpair, del[2] * fpair};
-        for (int d = 0; d < 3; d++) sum[d] += f[d];
-        partners.add(j, f, del);
+        partner::add(partners, j, near_del[k], fpair, sum);
       }
     }
   }
 };
 
-// one partner at a time (GPU threads): no arrays, which would live in local memory
+// One partner at a time (GPU threads): no arrays, which would live in local memory
 template <FormKind KIND, PowKind P> struct PartnerLoop<KIND, P, 1> {
   template <class Partners>
-  SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners partners, const double *xi,
+  SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners &partners, const double *xi,
                                                const double *vi, double radi, int jnum,
                                                double *sum)
   {
     for (int jj = 0; jj < jnum; jj++) {
       const int j = partners.j(jj);
       double del[3];
-      for (int d = 0; d < 3; d++) del[d] = xi[d] - partners.x(j, d);
-      const double rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+      const double rsq = partner::offset(partners, xi, j, del);
       const PairParams &p = partners.params(j);
       const double radj = partners.radius(j);
       const double reach = radi + radj + p.gapcut;
       if (rsq > reach * reach) continue;
-      double dvdx = 0.0;
-      for (int d = 0; d < 3; d++) dvdx += (vi[d] - partners.v(j, d)) * del[d];
-      const double fpair =
-          pair_fpair<KIND, P>(p, std::sqrt(rsq), radi, radj, dvdx, partners.stop_rate(p, j));
-      const double f[3] = {del[0] * fpair, del[1] * fpair, del[2] * fpair};
-      for (int d = 0; d < 3; d++) sum[d] += f[d];
-      partners.add(j, f, del);
+      const double fpair = pair_fpair<KIND, P>(p, std::sqrt(rsq), radi, radj,
+                                               partner::approach(partners, vi, j, del),
+                                               partners.stop_rate(p, j));
+      partner::add(partners, j, del, fpair, sum);
     }
   }
 };
 
+// The force on atom i (position xi, velocity vi, radius radi) from its jnum partners, added to
+// fi; every pair's force goes to partners.add(). Partners, xi and vi are taken by value: local
+// copies that no store of a force can alias, so that they stay in registers.
 template <FormKind KIND, PowKind P, int BLOCK, class Partners>
 SQUEEZE_FORCEINLINE_FUNCTION void partner_forces(const Partners partners, const double xi0,
                                                  const double xi1, const double xi2,
