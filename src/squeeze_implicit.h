@@ -56,8 +56,8 @@ namespace squeeze {
 // The solver's work vectors, kept by a caller that solves every step (no allocation per solve)
 template <class Exec> struct ImplicitWorkspace {
   typename Exec::Vec g, p, r, z, d, q, block, pair_value, share, gext, levels, hot, pair_vec,
-      atom_coupled;
-  typename Exec::IVec first, incidence, cursor, active, hot_atoms, coupled_atoms;
+      atom_coupled, block_raw, sweep_vec, ghost_terms;
+  typename Exec::IVec first, incidence, cursor, active, hot_atoms, coupled_atoms, cross;
 };
 
 template <class Exec, class Comm> class ImplicitSolver {
@@ -73,7 +73,9 @@ template <class Exec, class Comm> class ImplicitSolver {
       pair_value(work.pair_value), share(work.share), gext(work.gext), levels(work.levels),
       hot(work.hot), pair_vec(work.pair_vec), first(work.first), incidence(work.incidence),
       cursor(work.cursor), active(work.active), hot_atoms(work.hot_atoms),
-      atom_coupled(work.atom_coupled), coupled_atoms(work.coupled_atoms)
+      atom_coupled(work.atom_coupled), coupled_atoms(work.coupled_atoms),
+      block_raw(work.block_raw), sweep_vec(work.sweep_vec), ghost_terms(work.ghost_terms),
+      cross(work.cross)
   {
   }
 
@@ -146,6 +148,11 @@ template <class Exec, class Comm> class ImplicitSolver {
   Sums<2> precondition(double *in, double *out, double alpha = 0.0, double *x = nullptr,
                        const double *dx = nullptr, const double *din = nullptr);
   int newton_direction(double eta, int max_cg);
+  int newton_direction_sgs(double eta, int max_cg);
+  void sweep_lower(const double *in, const double *add, double *out);
+  void sweep_upper(const double *in, double *out, double *upper);
+  void cross_product(double *w, double *out);
+  double scale_by_blocks(const double *in, double *out);
   void line_values(const double *u, const double *w, double alpha, double &phi, double &dphi,
                    bool fresh = false);
   double line_search(const double *u);
@@ -174,6 +181,13 @@ template <class Exec, class Comm> class ImplicitSolver {
   // passes then cost what their pairs cost, not what all atoms do.
   Vec &atom_coupled;
   IVec &coupled_atoms;
+  // The symmetric Gauss-Seidel preconditioner (in_order only): the blocks of H themselves, the
+  // sweep's vector, the terms of the pairs with a ghost (which the sweeps leave out: the block
+  // Jacobi part between ranks), and those pairs (t)
+  Vec &block_raw, &sweep_vec, &ghost_terms;
+  IVec &cross;
+  int ncross = 0;
+  bool any_cross = false;
   int ncoupled_own = 0, ncoupled_all = 0;
   bool all_atoms = true;    // every atom takes part: the loops run over index ranges, not the list
   double uncoupled_sq = 0.0;             // sum of X^2 over the other atoms' free degrees of freedom

@@ -11,19 +11,23 @@
 
 namespace squeeze {
 
-// one atom's block B (xx yy zz xy xz yz) plus its masses w, replaced by its inverse
+// one atom's block B (xx yy zz xy xz yz) plus its masses w, held rows and columns replaced by
+// the identity, as a full matrix
+SQUEEZE_FUNCTION void mass_block(const double *B, const double *w, double M[3][3])
+{
+  const double F[3][3] = {{B[0], B[3], B[4]}, {B[3], B[1], B[5]}, {B[4], B[5], B[2]}};
+  for (int a = 0; a < 3; a++)
+    for (int b2 = 0; b2 < 3; b2++)
+      M[a][b2] = (w[a] == 0.0 || w[b2] == 0.0) ? (a == b2 ? 1.0 : 0.0) : F[a][b2];
+  for (int a = 0; a < 3; a++)
+    if (w[a] != 0.0) M[a][a] += w[a];
+}
+
+// the same block replaced by its inverse
 SQUEEZE_FUNCTION void invert_block(double *B, const double *w)
 {
-  // full symmetric matrix, held rows/columns replaced by the identity
-  double M[3][3] = {{B[0], B[3], B[4]}, {B[3], B[1], B[5]}, {B[4], B[5], B[2]}};
-  for (int a = 0; a < 3; a++) {
-    if (w[a] == 0.0) {
-      for (int b2 = 0; b2 < 3; b2++) M[a][b2] = M[b2][a] = 0.0;
-      M[a][a] = 1.0;
-    } else {
-      M[a][a] += w[a];
-    }
-  }
+  double M[3][3];
+  mass_block(B, w, M);
   // inverse of the SPD 3x3 by cofactors
   const double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
   const double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
@@ -292,17 +296,20 @@ inline double ImplicitSolver<Exec, Comm>::product(const double *w, double *out)
   return dot.v[0];
 }
 
-// 3x3 blocks of H per owned atom, inverted (held rows and columns: identity)
+// 3x3 blocks of H per owned atom, inverted (held rows and columns: identity); in order also
+// the blocks themselves (symmetric Gauss-Seidel). A pair of an atom with its own image adds
+// nothing to H (its two ends move together) and nothing to the block.
 template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::build_preconditioner()
 {
   Exec::fit(block, 6 * static_cast<std::size_t>(nall));
   double *Bl = Exec::data(block);
   const double *H = Exec::data(hot);
-  const int *F = Exec::data(first), *I = Exec::data(incidence);
+  const int *F = Exec::data(first), *I = Exec::data(incidence), *IJ = Exec::data(hot_atoms);
   atoms_for_each(
       true, SQUEEZE_LAMBDA(const int a) {
         double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
         for (int x = F[a]; x < F[a + 1]; x++) {
+          if (IJ[I[x] ^ 1] == a) continue;
           const double *e = H + 4 * (I[x] >> 1);
           const double b[6] = {e[0] * e[0], e[1] * e[1], e[2] * e[2],
                                e[0] * e[1], e[0] * e[2], e[1] * e[2]};
@@ -312,8 +319,206 @@ template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::build_
       });
   comm.reverse(Bl, 6);
   const double *m = mdt;
+  if (Exec::in_order) {
+    Exec::fit(block_raw, 6 * static_cast<std::size_t>(nlocal));
+    double *Br = Exec::data(block_raw);
+    atoms_for_each(
+        false, SQUEEZE_LAMBDA(const int i) {
+          double M[3][3];
+          mass_block(Bl + 6 * i, m + 3 * i, M);
+          const double sym[6] = {M[0][0], M[1][1], M[2][2], M[0][1], M[0][2], M[1][2]};
+          for (int c = 0; c < 6; c++) Br[6 * i + c] = sym[c];
+        });
+  }
   atoms_for_each(
       false, SQUEEZE_LAMBDA(const int i) { invert_block(Bl + 6 * i, m + 3 * i); });
+}
+
+// o = B a for a symmetric block B (xx yy zz xy xz yz)
+SQUEEZE_FUNCTION void block_times(const double *B, const double *a, double *o)
+{
+  o[0] = B[0] * a[0] + B[3] * a[1] + B[4] * a[2];
+  o[1] = B[3] * a[0] + B[1] * a[1] + B[5] * a[2];
+  o[2] = B[4] * a[0] + B[5] * a[1] + B[2] * a[2];
+}
+
+// Symmetric Gauss-Seidel over this rank's atoms of the solve, in index order, with
+// H = L + D + U + E: D its 3x3 blocks, L and U its blocks between two of this rank's atoms
+// (U = L^T), E those of the pairs with a ghost (block Jacobi between ranks). An off-diagonal
+// block of pair t is -s e e^T (s its Newton slope); held components are 0. The sweeps run in
+// order, for in_order policies only (the Kokkos policy keeps block Jacobi).
+// out = (D + L)^-1 (in + add) (add may be null), in increasing order; out may be in
+template <class Exec, class Comm>
+inline void ImplicitSolver<Exec, Comm>::sweep_lower(const double *in, const double *add, double *out)
+{
+  const double *Bl = Exec::data(block), *H = Exec::data(hot), *m = mdt;
+  const int *F = Exec::data(first), *I = Exec::data(incidence), *IJ = Exec::data(hot_atoms);
+  atoms_for_each(
+      false, SQUEEZE_LAMBDA(const int a) {
+        double acc[3];
+        for (int c = 0; c < 3; c++) acc[c] = in[3 * a + c] + (add ? add[3 * a + c] : 0.0);
+        for (int x = F[a]; x < F[a + 1]; x++) {
+          const int b = IJ[I[x] ^ 1];
+          if (b >= a) continue;
+          const double *e = H + 4 * (I[x] >> 1), *ob = out + 3 * b;
+          const double w = e[3] * (e[0] * ob[0] + e[1] * ob[1] + e[2] * ob[2]);
+          for (int c = 0; c < 3; c++) acc[c] += w * e[c];
+        }
+        double *o = out + 3 * a;
+        block_times(Bl + 6 * a, acc, o);
+        for (int c = 0; c < 3; c++)
+          if (m[3 * a + c] == 0.0) o[c] = 0.0;
+      });
+}
+
+// out = (D + U)^-1 in, in decreasing order (out may be in); upper = U out where not null
+template <class Exec, class Comm>
+inline void ImplicitSolver<Exec, Comm>::sweep_upper(const double *in, double *out, double *upper)
+{
+  const double *Bl = Exec::data(block), *H = Exec::data(hot), *m = mdt;
+  const int *F = Exec::data(first), *I = Exec::data(incidence), *IJ = Exec::data(hot_atoms);
+  const int *CA = Exec::data(coupled_atoms);
+  const int n = all_atoms ? nlocal : ncoupled_own, nl = nlocal;
+  const bool all = all_atoms;
+  exec.for_each(
+      n, SQUEEZE_LAMBDA(const int h) {
+        const int a = all ? n - 1 - h : CA[n - 1 - h];
+        double ua[3] = {0.0, 0.0, 0.0};
+        for (int x = F[a]; x < F[a + 1]; x++) {
+          const int b = IJ[I[x] ^ 1];
+          if (b <= a || b >= nl) continue;
+          const double *e = H + 4 * (I[x] >> 1), *ob = out + 3 * b;
+          const double w = e[3] * (e[0] * ob[0] + e[1] * ob[1] + e[2] * ob[2]);
+          for (int c = 0; c < 3; c++) ua[c] -= w * e[c];
+        }
+        double acc[3];
+        for (int c = 0; c < 3; c++) {
+          if (m[3 * a + c] == 0.0) ua[c] = 0.0;
+          acc[c] = in[3 * a + c] - ua[c];
+        }
+        double *o = out + 3 * a;
+        block_times(Bl + 6 * a, acc, o);
+        for (int c = 0; c < 3; c++) {
+          if (m[3 * a + c] == 0.0) o[c] = 0.0;
+          if (upper) upper[3 * a + c] = ua[c];
+        }
+      });
+}
+
+// out = D in with the blocks themselves; returns in . out (global)
+template <class Exec, class Comm>
+inline double ImplicitSolver<Exec, Comm>::scale_by_blocks(const double *in, double *out)
+{
+  const double *Br = Exec::data(block_raw);
+  Sums<1> s;
+  atoms_sum(
+      SQUEEZE_LAMBDA(const int a, Sums<1> &acc) {
+        block_times(Br + 6 * a, in + 3 * a, out + 3 * a);
+        for (int c = 0; c < 3; c++) acc.v[0] += in[3 * a + c] * out[3 * a + c];
+      },
+      s);
+  comm.sum(s.v, 1);
+  return s.v[0];
+}
+
+// out = E w over the owned atoms (w needs its ghosts; out is summed from its ghosts)
+template <class Exec, class Comm>
+inline void ImplicitSolver<Exec, Comm>::cross_product(double *w, double *out)
+{
+  comm.forward(w, 3);
+  atoms_for_each(
+      true, SQUEEZE_LAMBDA(const int a) {
+        for (int c = 0; c < 3; c++) out[3 * a + c] = 0.0;
+      });
+  const double *H = Exec::data(hot);
+  const int *IJ = Exec::data(hot_atoms), *X = Exec::data(cross), *A = Exec::data(active);
+  const ImplicitPair *P = pairs;
+  exec.for_each(
+      ncross, SQUEEZE_LAMBDA(const int h) {
+        const int t = X[h], i = IJ[2 * t], j = IJ[2 * t + 1];
+        const double *e = H + 4 * t, *wi = w + 3 * i, *wj = w + 3 * j;
+        const double si = e[3] * (e[0] * wi[0] + e[1] * wi[1] + e[2] * wi[2]);
+        const double sj = e[3] * (e[0] * wj[0] + e[1] * wj[1] + e[2] * wj[2]);
+        for (int c = 0; c < 3; c++) out[3 * i + c] -= sj * e[c];
+        if (P[A[t]].to_j)
+          for (int c = 0; c < 3; c++) out[3 * j + c] -= si * e[c];
+      });
+  comm.reverse(out, 3);
+}
+
+// p = -H^-1 g by conjugate gradients preconditioned with symmetric Gauss-Seidel,
+// M = (D + L) D^-1 (D + U), which takes half the iterations of block Jacobi on the stiff
+// networks of the stable mode. In Eisenstat's form: CG on (D + L)^-1 H (D + U)^-1 with the
+// preconditioner D, whose product is t + (D + L)^-1 (U t + E t), t = (D + U)^-1 d: two sweeps
+// and no product over the pairs. Stops where the transformed residual's D-norm has fallen by
+// eta.
+template <class Exec, class Comm>
+inline int ImplicitSolver<Exec, Comm>::newton_direction_sgs(double eta, int max_cg)
+{
+  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+  build_preconditioner();
+  {
+    // the pairs with a ghost: their blocks are E's
+    Exec::fit(cross, static_cast<std::size_t>(nactive));
+    int *X = Exec::data(cross);
+    const int *IJ = Exec::data(hot_atoms);
+    const int nl = nlocal;
+    ncross = exec.scan(
+        nactive, SQUEEZE_LAMBDA(const int t, int &partial, const bool final) {
+          if (IJ[2 * t] < nl && IJ[2 * t + 1] < nl) return;
+          if (final) X[partial] = t;
+          partial += 1;
+        });
+    double count = ncross;
+    comm.sum(&count, 1);
+    any_cross = count > 0.0;
+  }
+  Exec::fit(r, n3);
+  Exec::fit(z, n3);
+  Exec::fit(d, n3);
+  Exec::fit(q, n3);
+  Exec::fit(sweep_vec, n3);
+  Exec::fit(ghost_terms, n3);
+  Exec::assign(p, n3, 0.0);
+  double *R = Exec::data(r), *Z = Exec::data(z), *D = Exec::data(d), *Q = Exec::data(q),
+         *T = Exec::data(sweep_vec), *Et = Exec::data(ghost_terms), *Pv = Exec::data(p);
+  const double *G = Exec::data(g);
+  dofs_for_each(SQUEEZE_LAMBDA(const int k) { Z[k] = -G[k]; });
+  sweep_lower(Z, nullptr, R);    // the transformed right-hand side
+  double rz = scale_by_blocks(R, Z);
+  const double r0 = std::sqrt(rz);
+  int it = 0;
+  if (r0 > 0.0) {
+    dofs_for_each(SQUEEZE_LAMBDA(const int k) { D[k] = Z[k]; });
+    while (it < max_cg) {
+      ++it;
+      ++passes;
+      sweep_upper(D, T, Q);    // T = t, Q = U t
+      if (any_cross) cross_product(T, Et);
+      sweep_lower(Q, any_cross ? Et : nullptr, Q);
+      Sums<1> s;
+      dofs_sum(
+          SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
+            Q[k] += T[k];
+            acc.v[0] += D[k] * Q[k];
+          },
+          s);
+      comm.sum(s.v, 1);
+      if (!(s.v[0] > 0.0)) break;
+      const double alpha = rz / s.v[0];
+      dofs_for_each(SQUEEZE_LAMBDA(const int k) {
+        Pv[k] += alpha * D[k];
+        R[k] -= alpha * Q[k];
+      });
+      const double rz_new = scale_by_blocks(R, Z);
+      if (std::sqrt(rz_new) <= eta * r0) break;
+      const double beta = rz_new / rz;
+      rz = rz_new;
+      dofs_for_each(SQUEEZE_LAMBDA(const int k) { D[k] = Z[k] + beta * D[k]; });
+    }
+  }
+  sweep_upper(Pv, Pv, nullptr);    // back from the transformed unknowns
+  return it;
 }
 
 // out = B^-1 in with the inverted blocks, held components 0; returns the sums in.out, in.in.
@@ -354,6 +559,7 @@ inline Sums<2> ImplicitSolver<Exec, Comm>::precondition(double *in, double *out,
 template <class Exec, class Comm>
 inline int ImplicitSolver<Exec, Comm>::newton_direction(double eta, int max_cg)
 {
+  if (Exec::in_order) return newton_direction_sgs(eta, max_cg);
   const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
   build_preconditioner();
   Exec::fit(r, n3);
