@@ -73,9 +73,8 @@ template <class Exec, class Comm> class ImplicitSolver {
       pair_value(work.pair_value), share(work.share), gext(work.gext), levels(work.levels),
       hot(work.hot), pair_vec(work.pair_vec), first(work.first), incidence(work.incidence),
       cursor(work.cursor), active(work.active), hot_atoms(work.hot_atoms),
-      atom_coupled(work.atom_coupled), coupled_atoms(work.coupled_atoms),
-      block_raw(work.block_raw), sweep_vec(work.sweep_vec), ghost_terms(work.ghost_terms),
-      cross(work.cross)
+      atom_coupled(work.atom_coupled), coupled_atoms(work.coupled_atoms), block_raw(work.block_raw),
+      sweep_vec(work.sweep_vec), ghost_terms(work.ghost_terms), cross(work.cross)
   {
   }
 

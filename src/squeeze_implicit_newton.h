@@ -143,8 +143,7 @@ inline void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitS
       // convergence; sqrt of it, superlinear, took more Newton iterations and as many CG ones),
       // never below what the tolerance needs (half of it, relative to the residual now)
       const double needed = 0.5 * set.tol / st.residual;
-      const double eta =
-          std::fmin(0.1, quadratic ? needed : std::fmax(needed, st.residual));
+      const double eta = std::fmin(0.1, quadratic ? needed : std::fmax(needed, st.residual));
       st.cg += newton_direction(eta, set.max_cg);
       double *pd = Exec::data(p);
       comm.forward(pd, 3);
@@ -349,7 +348,8 @@ SQUEEZE_FUNCTION void block_times(const double *B, const double *a, double *o)
 // order, for in_order policies only (the Kokkos policy keeps block Jacobi).
 // out = (D + L)^-1 (in + add) (add may be null), in increasing order; out may be in
 template <class Exec, class Comm>
-inline void ImplicitSolver<Exec, Comm>::sweep_lower(const double *in, const double *add, double *out)
+inline void ImplicitSolver<Exec, Comm>::sweep_lower(const double *in, const double *add,
+                                                    double *out)
 {
   const double *Bl = Exec::data(block), *H = Exec::data(hot), *m = mdt;
   const int *F = Exec::data(first), *I = Exec::data(incidence), *IJ = Exec::data(hot_atoms);

@@ -22,10 +22,14 @@ struct SerialComm {
 // Lubrication forces (3 per sphere) of one implicit step at s.x, with s.v the velocity of the
 // last drift and the loads the other forces; stats of the solve in *st
 // (and the solved pairs in *pairs_out)
-inline std::vector<double> implicit_forces(const Spheres &s, double dt,
-                                           const squeeze::ImplicitSettings &set,
-                                           squeeze::ImplicitStats *st = nullptr,
-                                           std::vector<squeeze::ImplicitPair> *pairs_out = nullptr)
+// The solver's input for that step: its pairs, m / dt per degree of freedom and u (the last
+// drift's velocities minus v*)
+struct ImplicitInput {
+  std::vector<squeeze::ImplicitPair> pairs;
+  std::vector<double> mdt, u;
+};
+
+inline ImplicitInput implicit_input(const Spheres &s, double dt)
 {
   const int N = s.count();
   std::vector<double> vstar(3 * N), mdt(3 * N), u(3 * N);
@@ -51,14 +55,26 @@ inline std::vector<double> implicit_forces(const Spheres &s, double dt,
       p.law = squeeze::damper_law(s.pair_force(s.radius[i], s.radius[j], gap, 1.0), s.n, 0.0);
       p.vstar = 0;
       for (int c = 0; c < 3; c++) p.vstar -= (vstar[3 * i + c] - vstar[3 * j + c]) * p.e[c];
-      const double mu = s.held[i]   ? s.mass[j]
-                        : s.held[j] ? s.mass[i]
-                                    : s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
+      const double mu = s.held[i] ? s.mass[j]
+          : s.held[j]             ? s.mass[i]
+                                  : s.mass[i] * s.mass[j] / (s.mass[i] + s.mass[j]);
       const double R = 2 * s.radius[i] * s.radius[j] / (s.radius[i] + s.radius[j]);
       const double floor = std::fmax(s.smin, 1e-9 * R);
       squeeze::implicit_pair_settings(p, gap, floor, mu, dt);
       pairs.push_back(p);
     }
+  return {pairs, mdt, u};
+}
+
+inline std::vector<double> implicit_forces(const Spheres &s, double dt,
+                                           const squeeze::ImplicitSettings &set,
+                                           squeeze::ImplicitStats *st = nullptr,
+                                           std::vector<squeeze::ImplicitPair> *pairs_out = nullptr)
+{
+  const int N = s.count();
+  ImplicitInput in = implicit_input(s, dt);
+  std::vector<squeeze::ImplicitPair> &pairs = in.pairs;
+  std::vector<double> &mdt = in.mdt, &u = in.u;
   SerialComm comm;
   squeeze::ImplicitWorkspace<squeeze::SerialExec> work;
   squeeze::ImplicitSolver<squeeze::SerialExec, SerialComm> solver(

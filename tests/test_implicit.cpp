@@ -352,3 +352,136 @@ TEST(ImplicitTrajectory, ShearThinningClusterComesToRestConverged)
               last / start, run.solves, double(run.newton) / run.solves,
               double(run.cg) / run.solves);
 }
+
+TEST(ImplicitSolve, GaussSeidelDirectionSolvesTheNewtonSystem)
+{
+  // A stiff 19-sphere network (k dt / m up to about 1e3), one sphere held. The Newton direction
+  // of the first iterate against a dense solve of the Newton matrix (assembled from the
+  // solver's own products), and its CG iterations against block-Jacobi CG written out here on
+  // that matrix: symmetric Gauss-Seidel must take clearly fewer.
+  for (double n : {0.5, 1.0, 1.5}) {
+    Spheres s = squeeze_test::make_cluster(0.02, 1.0, n, 0.5, 11);
+    s.form = octave_form(n);
+    s.held[3] = 1;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (auto &v : s.v) v = 0.1 * U(rng);
+    s.v[9] = s.v[10] = s.v[11] = 0.0;
+    squeeze_test::ImplicitInput in = squeeze_test::implicit_input(s, 0.1);
+    const int N = s.count(), n3 = 3 * N;
+    squeeze_test::SerialComm comm;
+    ImplicitWorkspace<SerialExec> work;
+    ImplicitSolver<SerialExec, squeeze_test::SerialComm> solver(
+        in.pairs.data(), static_cast<int>(in.pairs.size()), N, N, in.mdt.data(), comm, work);
+    // as solve() and solve_coupled() start
+    solver.partition(in.u.data(), false);
+    SerialExec::fit(work.g, n3);
+    SerialExec::assign(work.p, n3, 0.0);
+    SerialExec::fit(work.pair_value, in.pairs.size());
+    solver.find_coupled_atoms(in.u.data());
+    ASSERT_EQ(solver.nactive, static_cast<int>(in.pairs.size()));
+    solver.gradient(in.u.data());
+    const std::vector<double> g = work.g;
+    const double eta = 1e-10;
+    const int sgs = solver.newton_direction(eta, 1000);
+    const std::vector<double> p = work.p;
+    // the Newton matrix over the free degrees of freedom
+    std::vector<int> free;
+    for (int k = 0; k < n3; k++)
+      if (in.mdt[k] != 0.0) free.push_back(k);
+    const int F = static_cast<int>(free.size());
+    std::vector<double> A(F * F), w(n3), out(n3), blocks_inv(F * F, 0.0);
+    for (int b = 0; b < F; b++) {
+      std::fill(w.begin(), w.end(), 0.0);
+      w[free[b]] = 1.0;
+      solver.product(w.data(), out.data());
+      for (int a = 0; a < F; a++) A[a * F + b] = out[free[a]];
+    }
+    // dense solve of A x = -g by Gaussian elimination with partial pivoting
+    std::vector<double> M(A), x(F);
+    for (int a = 0; a < F; a++) x[a] = -g[free[a]];
+    for (int c = 0; c < F; c++) {
+      int piv = c;
+      for (int r = c + 1; r < F; r++)
+        if (std::fabs(M[r * F + c]) > std::fabs(M[piv * F + c])) piv = r;
+      for (int k = 0; k < F; k++) std::swap(M[c * F + k], M[piv * F + k]);
+      std::swap(x[c], x[piv]);
+      for (int r = c + 1; r < F; r++) {
+        const double f = M[r * F + c] / M[c * F + c];
+        for (int k = c; k < F; k++) M[r * F + k] -= f * M[c * F + k];
+        x[r] -= f * x[c];
+      }
+    }
+    for (int c = F - 1; c >= 0; c--) {
+      for (int k = c + 1; k < F; k++) x[c] -= M[c * F + k] * x[k];
+      x[c] /= M[c * F + c];
+    }
+    double err = 0.0, scale = 0.0;
+    for (int a = 0; a < F; a++) {
+      err = std::fmax(err, std::fabs(p[free[a]] - x[a]));
+      scale = std::fmax(scale, std::fabs(x[a]));
+    }
+    for (int k = 0; k < n3; k++)
+      if (in.mdt[k] == 0.0) EXPECT_EQ(p[k], 0.0);
+    EXPECT_LE(err, 1e-7 * scale) << "n=" << n;
+    // block-Jacobi CG on A to the same relative residual: the blocks are each atom's 3x3 (its
+    // free components), inverted densely
+    std::vector<int> atom_of(F);
+    for (int a = 0; a < F; a++) atom_of[a] = free[a] / 3;
+    for (int a = 0; a < F;) {
+      int e = a;
+      while (e < F && atom_of[e] == atom_of[a]) ++e;
+      const int m = e - a;
+      std::vector<double> B(m * m), I(m * m, 0.0);
+      for (int r = 0; r < m; r++) {
+        I[r * m + r] = 1.0;
+        for (int c = 0; c < m; c++) B[r * m + c] = A[(a + r) * F + a + c];
+      }
+      for (int c = 0; c < m; c++)    // Gauss-Jordan, SPD: no pivoting
+        for (int r = 0; r < m; r++) {
+          if (r == c) continue;
+          const double f = B[r * m + c] / B[c * m + c];
+          for (int k = 0; k < m; k++)
+            B[r * m + k] -= f * B[c * m + k], I[r * m + k] -= f * I[c * m + k];
+        }
+      for (int r = 0; r < m; r++)
+        for (int c = 0; c < m; c++) blocks_inv[(a + r) * F + a + c] = I[r * m + c] / B[r * m + r];
+      a = e;
+    }
+    std::vector<double> r(F), z(F, 0.0), d(F), q(F);
+    for (int a = 0; a < F; a++) r[a] = -g[free[a]];
+    const auto precondition = [&]() {
+      double rz = 0.0;
+      for (int a = 0; a < F; a++) {
+        z[a] = 0.0;
+        for (int b = 0; b < F; b++) z[a] += blocks_inv[a * F + b] * r[b];
+        rz += r[a] * z[a];
+      }
+      return rz;
+    };
+    double rz = precondition(), r0 = 0.0;
+    for (int a = 0; a < F; a++) r0 += r[a] * r[a];
+    r0 = std::sqrt(r0);
+    d = z;
+    int bj = 0;
+    while (bj < 1000) {
+      ++bj;
+      double dq = 0.0;
+      for (int a = 0; a < F; a++) {
+        q[a] = 0.0;
+        for (int b = 0; b < F; b++) q[a] += A[a * F + b] * d[b];
+        dq += d[a] * q[a];
+      }
+      const double alpha = rz / dq;
+      double rr = 0.0;
+      for (int a = 0; a < F; a++) r[a] -= alpha * q[a], rr += r[a] * r[a];
+      if (std::sqrt(rr) <= eta * r0) break;
+      const double rz_new = precondition();
+      for (int a = 0; a < F; a++) d[a] = z[a] + rz_new / rz * d[a];
+      rz = rz_new;
+    }
+    EXPECT_LE(sgs, 0.8 * bj) << "n=" << n;
+    std::printf("n=%.1f: %d pairs, CG iterations to %.0e: Gauss-Seidel %d, block Jacobi %d\n", n,
+                solver.nactive, eta, sgs, bj);
+  }
+}
