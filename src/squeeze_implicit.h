@@ -57,7 +57,8 @@ namespace squeeze {
 template <class Exec> struct ImplicitWorkspace {
   typename Exec::Vec g, p, r, z, d, q, block, pair_value, share, gext, levels, hot, pair_vec,
       atom_coupled, block_raw, sweep_vec, ghost_terms;
-  typename Exec::IVec first, incidence, cursor, active, hot_atoms, coupled_atoms, cross;
+  typename Exec::IVec first, incidence, cursor, active, hot_atoms, coupled_atoms, cross,
+      sweep_first, sweep_list, sweep_order, sweep_rank;
 };
 
 template <class Exec, class Comm> class ImplicitSolver {
@@ -74,7 +75,9 @@ template <class Exec, class Comm> class ImplicitSolver {
       hot(work.hot), pair_vec(work.pair_vec), first(work.first), incidence(work.incidence),
       cursor(work.cursor), active(work.active), hot_atoms(work.hot_atoms),
       atom_coupled(work.atom_coupled), coupled_atoms(work.coupled_atoms), block_raw(work.block_raw),
-      sweep_vec(work.sweep_vec), ghost_terms(work.ghost_terms), cross(work.cross)
+      sweep_vec(work.sweep_vec), ghost_terms(work.ghost_terms), cross(work.cross),
+      sweep_first(work.sweep_first), sweep_list(work.sweep_list), sweep_order(work.sweep_order),
+      sweep_rank(work.sweep_rank)
   {
   }
 
@@ -148,6 +151,7 @@ template <class Exec, class Comm> class ImplicitSolver {
                        const double *dx = nullptr, const double *din = nullptr);
   int newton_direction(double eta, int max_cg);
   int newton_direction_sgs(double eta, int max_cg);
+  void build_sweep_lists();
   void sweep_lower(const double *in, const double *add, double *out);
   void sweep_upper(const double *in, double *out, double *upper);
   void cross_product(double *w, double *out);
@@ -184,9 +188,9 @@ template <class Exec, class Comm> class ImplicitSolver {
   // sweep's vector, the terms of the pairs with a ghost (which the sweeps leave out: the block
   // Jacobi part between ranks), and those pairs (t)
   Vec &block_raw, &sweep_vec, &ghost_terms;
-  IVec &cross;
+  IVec &cross, &sweep_first, &sweep_list, &sweep_order, &sweep_rank;
   int ncross = 0;
-  bool any_cross = false;
+  bool any_cross = false, sweep_lists_ready = false;
   int ncoupled_own = 0, ncoupled_all = 0;
   bool all_atoms = true;    // every atom takes part: the loops run over index ranges, not the list
   double uncoupled_sq = 0.0;             // sum of X^2 over the other atoms' free degrees of freedom

@@ -23,6 +23,16 @@ SQUEEZE_FUNCTION void mass_block(const double *B, const double *w, double M[3][3
     if (w[a] != 0.0) M[a][a] += w[a];
 }
 
+// a symmetric block's (xx yy zz xy xz yz) rows and columns of the held components set to 0
+SQUEEZE_FUNCTION void zero_held(double *B, const double *w)
+{
+  for (int a = 0; a < 3; a++)
+    if (w[a] == 0.0) B[a] = 0.0;
+  if (w[0] == 0.0 || w[1] == 0.0) B[3] = 0.0;
+  if (w[0] == 0.0 || w[2] == 0.0) B[4] = 0.0;
+  if (w[1] == 0.0 || w[2] == 0.0) B[5] = 0.0;
+}
+
 // the same block replaced by its inverse
 SQUEEZE_FUNCTION void invert_block(double *B, const double *w)
 {
@@ -45,6 +55,8 @@ SQUEEZE_FUNCTION void invert_block(double *B, const double *w)
     B[3] = B[4] = B[5] = 0.0;
     for (int a = 0; a < 3; a++) B[a] = 1.0 / M[a][a];
   }
+  // a held component's row and column 0: B maps onto the free components only
+  zero_held(B, w);
 }
 
 // the Newton iterations with guard rounds over the coupled pairs
@@ -59,6 +71,7 @@ inline void ImplicitSolver<Exec, Comm>::solve_coupled(double *u, const ImplicitS
   Exec::assign(p, n3, 0.0);
   Exec::fit(pair_value, static_cast<std::size_t>(npairs));    // set by a line's first point
   find_coupled_atoms(u);
+  sweep_lists_ready = false;
   // no pair coupled on any rank: every atom's u is -X dt / m, which solves Phi exactly
   if (pair_counts[1] == 0.0) {
     st.residual = 0.0;
@@ -327,6 +340,7 @@ template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::build_
           mass_block(Bl + 6 * i, m + 3 * i, M);
           const double sym[6] = {M[0][0], M[1][1], M[2][2], M[0][1], M[0][2], M[1][2]};
           for (int c = 0; c < 6; c++) Br[6 * i + c] = sym[c];
+          zero_held(Br + 6 * i, m + 3 * i);
         });
   }
   atoms_for_each(
@@ -341,67 +355,137 @@ SQUEEZE_FUNCTION void block_times(const double *B, const double *a, double *o)
   o[2] = B[4] * a[0] + B[5] * a[1] + B[2] * a[2];
 }
 
-// Symmetric Gauss-Seidel over this rank's atoms of the solve, in index order, with
+// Symmetric Gauss-Seidel over this rank's atoms of the solve, in the sweep order below, with
 // H = L + D + U + E: D its 3x3 blocks, L and U its blocks between two of this rank's atoms
 // (U = L^T), E those of the pairs with a ghost (block Jacobi between ranks). An off-diagonal
-// block of pair t is -s e e^T (s its Newton slope); held components are 0. The sweeps run in
-// order, for in_order policies only (the Kokkos policy keeps block Jacobi).
-// out = (D + L)^-1 (in + add) (add may be null), in increasing order; out may be in
+// block of pair t is -s e e^T (s its Newton slope); held components are 0 (the inverted blocks
+// have no rows or columns for them). The sweeps run in order: in_order policies only (the
+// Kokkos policy keeps block Jacobi).
+//
+// The sweeps' order and lists. The order: this rank's atoms of the solve by colour, then
+// index, a colour being the first that none of an atom's neighbours before it took (greedy):
+// atoms of one colour share no pair, so a sweep never waits for the atom it has just written
+// (in index order, neighbours follow each other, and each atom waited for the last). Per atom
+// in that order (h), its entries of the pairs to atoms before and after it on this rank:
+// sweep_list[sweep_first[2 h] .. sweep_first[2 h + 1]) and [.. sweep_first[2 h + 2]), as
+// (other atom, t). Once per solve (the pairs stay, their slopes change); also the pairs with a
+// ghost, whose blocks are E's.
+template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::build_sweep_lists()
+{
+  const int *F = Exec::data(first), *I = Exec::data(incidence), *IJ = Exec::data(hot_atoms),
+            *CA = Exec::data(coupled_atoms);
+  const int n = all_atoms ? nlocal : ncoupled_own;
+  Exec::assign(sweep_rank, static_cast<std::size_t>(nlocal), -1);
+  Exec::fit(sweep_order, static_cast<std::size_t>(n));
+  int *rank = Exec::data(sweep_rank), *order = Exec::data(sweep_order);
+  // the colours (in rank for now) and the atoms per colour
+  int count[64] = {0};
+  for (int h = 0; h < n; h++) {
+    const int a = all_atoms ? h : CA[h];
+    unsigned long long taken = 0;
+    for (int x = F[a]; x < F[a + 1]; x++) {
+      const int b = IJ[I[x] ^ 1];
+      if (b < nlocal && rank[b] >= 0) taken |= 1ull << rank[b];
+    }
+    int colour = 0;
+    while (colour < 63 && ((taken >> colour) & 1ull)) ++colour;    // (64: shared, still valid)
+    rank[a] = colour;
+    ++count[colour];
+  }
+  for (int c = 0, start = 0; c < 64; c++) {
+    const int atoms = count[c];
+    count[c] = start;
+    start += atoms;
+  }
+  for (int h = 0; h < n; h++) {
+    const int a = all_atoms ? h : CA[h];
+    order[count[rank[a]]++] = a;
+  }
+  for (int h = 0; h < n; h++) rank[order[h]] = h;
+  Exec::assign(sweep_first, 2 * static_cast<std::size_t>(n) + 1, 0);
+  int *SF = Exec::data(sweep_first);
+  int entries = 0;
+  for (int h = 0; h < n; h++) {
+    const int a = order[h];
+    SF[2 * h] = entries;
+    int before = 0;
+    for (int x = F[a]; x < F[a + 1]; x++) {
+      const int b = IJ[I[x] ^ 1];
+      if (b == a || b >= nlocal) continue;
+      before += rank[b] < h;
+      ++entries;
+    }
+    SF[2 * h + 1] = SF[2 * h] + before;
+  }
+  SF[2 * n] = entries;
+  Exec::fit(sweep_list, 2 * static_cast<std::size_t>(entries));
+  int *SL = Exec::data(sweep_list);
+  for (int h = 0; h < n; h++) {
+    const int a = order[h];
+    int lo = SF[2 * h], up = SF[2 * h + 1];
+    for (int x = F[a]; x < F[a + 1]; x++) {
+      const int b = IJ[I[x] ^ 1];
+      if (b == a || b >= nlocal) continue;
+      int &at = rank[b] < h ? lo : up;
+      SL[2 * at] = b;
+      SL[2 * at + 1] = I[x] >> 1;
+      ++at;
+    }
+  }
+  Exec::fit(cross, static_cast<std::size_t>(nactive));
+  int *X = Exec::data(cross);
+  ncross = 0;
+  for (int t = 0; t < nactive; t++)
+    if (IJ[2 * t] >= nlocal || IJ[2 * t + 1] >= nlocal) X[ncross++] = t;
+  double ghost_pairs = ncross;
+  comm.sum(&ghost_pairs, 1);
+  any_cross = ghost_pairs > 0.0;
+  sweep_lists_ready = true;
+}
+
+// out = (D + L)^-1 (in + add) (add may be null), forward in the sweep order; out may be in
 template <class Exec, class Comm>
 inline void ImplicitSolver<Exec, Comm>::sweep_lower(const double *in, const double *add,
                                                     double *out)
 {
-  const double *Bl = Exec::data(block), *H = Exec::data(hot), *m = mdt;
-  const int *F = Exec::data(first), *I = Exec::data(incidence), *IJ = Exec::data(hot_atoms);
-  atoms_for_each(
-      false, SQUEEZE_LAMBDA(const int a) {
+  const double *Bl = Exec::data(block), *H = Exec::data(hot);
+  const int *SF = Exec::data(sweep_first), *SL = Exec::data(sweep_list),
+            *order = Exec::data(sweep_order);
+  exec.for_each(
+      all_atoms ? nlocal : ncoupled_own, SQUEEZE_LAMBDA(const int h) {
+        const int a = order[h];
         double acc[3];
         for (int c = 0; c < 3; c++) acc[c] = in[3 * a + c] + (add ? add[3 * a + c] : 0.0);
-        for (int x = F[a]; x < F[a + 1]; x++) {
-          const int b = IJ[I[x] ^ 1];
-          if (b >= a) continue;
-          const double *e = H + 4 * (I[x] >> 1), *ob = out + 3 * b;
+        for (int x = SF[2 * h]; x < SF[2 * h + 1]; x++) {
+          const double *e = H + 4 * SL[2 * x + 1], *ob = out + 3 * SL[2 * x];
           const double w = e[3] * (e[0] * ob[0] + e[1] * ob[1] + e[2] * ob[2]);
           for (int c = 0; c < 3; c++) acc[c] += w * e[c];
         }
-        double *o = out + 3 * a;
-        block_times(Bl + 6 * a, acc, o);
-        for (int c = 0; c < 3; c++)
-          if (m[3 * a + c] == 0.0) o[c] = 0.0;
+        block_times(Bl + 6 * a, acc, out + 3 * a);
       });
 }
 
-// out = (D + U)^-1 in, in decreasing order (out may be in); upper = U out where not null
+// out = (D + U)^-1 in, backward in the sweep order (out may be in); upper = U out where not null
 template <class Exec, class Comm>
 inline void ImplicitSolver<Exec, Comm>::sweep_upper(const double *in, double *out, double *upper)
 {
-  const double *Bl = Exec::data(block), *H = Exec::data(hot), *m = mdt;
-  const int *F = Exec::data(first), *I = Exec::data(incidence), *IJ = Exec::data(hot_atoms);
-  const int *CA = Exec::data(coupled_atoms);
-  const int n = all_atoms ? nlocal : ncoupled_own, nl = nlocal;
-  const bool all = all_atoms;
+  const double *Bl = Exec::data(block), *H = Exec::data(hot);
+  const int *SF = Exec::data(sweep_first), *SL = Exec::data(sweep_list),
+            *order = Exec::data(sweep_order);
+  const int n = all_atoms ? nlocal : ncoupled_own;
   exec.for_each(
-      n, SQUEEZE_LAMBDA(const int h) {
-        const int a = all ? n - 1 - h : CA[n - 1 - h];
+      n, SQUEEZE_LAMBDA(const int k) {
+        const int h = n - 1 - k, a = order[h];
         double ua[3] = {0.0, 0.0, 0.0};
-        for (int x = F[a]; x < F[a + 1]; x++) {
-          const int b = IJ[I[x] ^ 1];
-          if (b <= a || b >= nl) continue;
-          const double *e = H + 4 * (I[x] >> 1), *ob = out + 3 * b;
+        for (int x = SF[2 * h + 1]; x < SF[2 * h + 2]; x++) {
+          const double *e = H + 4 * SL[2 * x + 1], *ob = out + 3 * SL[2 * x];
           const double w = e[3] * (e[0] * ob[0] + e[1] * ob[1] + e[2] * ob[2]);
           for (int c = 0; c < 3; c++) ua[c] -= w * e[c];
         }
-        double acc[3];
-        for (int c = 0; c < 3; c++) {
-          if (m[3 * a + c] == 0.0) ua[c] = 0.0;
-          acc[c] = in[3 * a + c] - ua[c];
-        }
-        double *o = out + 3 * a;
-        block_times(Bl + 6 * a, acc, o);
-        for (int c = 0; c < 3; c++) {
-          if (m[3 * a + c] == 0.0) o[c] = 0.0;
-          if (upper) upper[3 * a + c] = ua[c];
-        }
+        const double acc[3] = {in[3 * a] - ua[0], in[3 * a + 1] - ua[1], in[3 * a + 2] - ua[2]};
+        block_times(Bl + 6 * a, acc, out + 3 * a);
+        if (upper)
+          for (int c = 0; c < 3; c++) upper[3 * a + c] = ua[c];
       });
 }
 
@@ -457,22 +541,7 @@ inline int ImplicitSolver<Exec, Comm>::newton_direction_sgs(double eta, int max_
 {
   const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
   build_preconditioner();
-  {
-    // the pairs with a ghost: their blocks are E's
-    Exec::fit(cross, static_cast<std::size_t>(nactive));
-    int *X = Exec::data(cross);
-    const int *IJ = Exec::data(hot_atoms);
-    const int nl = nlocal;
-    ncross = exec.scan(
-        nactive, SQUEEZE_LAMBDA(const int t, int &partial, const bool final) {
-          if (IJ[2 * t] < nl && IJ[2 * t + 1] < nl) return;
-          if (final) X[partial] = t;
-          partial += 1;
-        });
-    double count = ncross;
-    comm.sum(&count, 1);
-    any_cross = count > 0.0;
-  }
+  if (!sweep_lists_ready) build_sweep_lists();
   Exec::fit(r, n3);
   Exec::fit(z, n3);
   Exec::fit(d, n3);
