@@ -197,13 +197,14 @@ inline double ImplicitSolver<Exec, Comm>::gradient(const double *u)
   ImplicitPair *P = pairs;
   // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
   // near zero flip its sign from one iterate to the next (sqrt-like), or get trapped there.
-  // Far from the solution (relative residual above 1e-2), and for a pair whose speed changed
-  // sign since the last iterate, the Newton matrix takes the secant slope F / V instead,
-  // which is larger than dF/dV for n < 1 and never reverses a pair's speed in the model (a
-  // Picard step); otherwise dF/dV (quadratic convergence). Both with a floor on the speed,
-  // 1e-3 of the RMS approach speed of all pairs times the residual.
+  // Far from the solution (relative residual above 0.3: from 0.1 on, a solve took 15% more
+  // Newton iterations), and for a pair whose speed changed sign since the last iterate, the
+  // Newton matrix takes the secant slope F / V instead, which is larger than dF/dV for n < 1
+  // and never reverses a pair's speed in the model (a Picard step); otherwise dF/dV (quadratic
+  // convergence). Both with a floor on the speed, 1e-3 of the RMS approach speed of all pairs
+  // times the residual.
   const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
-  const bool far = last_residual > 1e-1;
+  const bool far = last_residual > 0.3;
   const int *A = Exec::data(active);
   double *H = Exec::data(hot), *T = Exec::data(pair_vec);
   exec.for_each(
