@@ -68,6 +68,7 @@ stable_runs=("5e-4 1e-6" "5e-4 1e-4" "1e-3 1e-4")
 run() {    # tag n dt stable tol -> prints "wall stress stderr tau_min_min cg overlap unconverged"
   local tag=$1 n=$2 dt=$3 stable=$4 tol=${5:-1e-6} smin vreg t0 wall
   read -r smin vreg <<< "$(settings "$n")"
+  [ -z "${smin_override:-}" ] || smin=$smin_override
   t0=$(date +%s.%N)
   # shellcheck disable=SC2086
   "${launch[@]}" "$lmp" ${LMP_ARGS:-} -in "$deck/in.suspension-shear" -log log.$tag -screen none -echo none -var data pack.data \
@@ -110,23 +111,33 @@ for n in $ns; do
     echo "$n,$1,$2,$(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.3g", d / t }'),$3,$4,$5,$(reldiff "$4"),$6,$7,$8,$9" >> "$csv"
   done
   refbar="+-$(awk -v e="$e_r" -v s="$s_r" 'BEGIN { printf "%.2f%%", 100 * e / s }')"
-  summary+=("$(printf "  %-4s %-9.3g %-22s %8s %8s %7s %7s  %-18s %-8s %5s %8s" "$n" "$tau" "plain (0.5 tau_min)" \
-    "-" "$w_p" "-" "-" "$(printf "%.4g" "$s_p") ($(diff "$s_p"))" "$refbar" "-" "$(awk -v a="$ov_p" 'BEGIN { printf "%.2f%%", 100 * a }')")")
+  summary+=("$(printf "  %-4s %-9.3g %-22s %8s %8s %7s %6s %7s  %-18s %-8s %5s %8s" "$n" "$tau" "plain (0.5 tau_min)" \
+    "-" "$w_p" "-" "1x" "-" "$(printf "%.4g" "$s_p") ($(diff "$s_p"))" "$refbar" "-" "$(awk -v a="$ov_p" 'BEGIN { printf "%.2f%%", 100 * a }')")")
   for row in "${stable_rows[@]}"; do
     set -- $row
-    summary+=("$(printf "  %-4s %-9.3g %-22s %8s %8s %7s %7s  %-18s %-8s %5s %8s" "$n" "$tau" \
+    summary+=("$(printf "  %-4s %-9.3g %-22s %8s %8s %7s %6s %7s  %-18s %-8s %5s %8s" "$n" "$tau" \
       "stable $2 ($(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.0f", d / t }') tau_min)" "$9" "$3" \
-      "$(awk -v a="$w_p" -v b="$3" 'BEGIN { printf "%.1fx", a / b }')" "$8" \
+      "$(awk -v a="$w_p" -v b="$3" 'BEGIN { printf "%.1fx", a / b }')" \
+      "$(awk -v d="$2" -v dp="$dt_p" -v a="$w_p" -v b="$3" 'BEGIN { printf "%.1fx", d / dp * b / a }')" "$8" \
       "$(printf "%.4g" "$4") ($(diff "$4"))" "$refbar" "$6" "$(awk -v a="$7" 'BEGIN { printf "%.2f%%", 100 * a }')")")
   done
 done
 
+# n = 1.5 with smin 1e-3, where tau_min falls near 3e-7 and the plain mode is out of reach: the
+# stable mode alone at dt = 5e-4 (5 steps per contact)
+stiff=""
+if [[ " $ns " == *" 1.5 "* ]]; then
+  read -r w_x _ _ tau_x cg_x _ un_x <<< "$(smin_override=0.001 run stiff.1.5 1.5 5e-4 yes 1e-4)"
+  stiff="  n = 1.5, smin 0.001 (plain out of reach: tau_min $(awk -v t="$tau_x" 'BEGIN { printf "%.2g, dt = %.0f tau_min", t, 5e-4 / t }')): stable 5e-4, tol 1e-4: $w_x s, CG $cg_x per solve, $un_x unconverged"
+fi
+
 echo "lub-shear-bench: $(basename "$lmp"), 216 spheres, phi 0.40, rate 1, St 0.01, strain $strain_pre + $strain_avg, $np MPI rank(s)${LMP_ARGS:+ with $LMP_ARGS}, $(nproc --all) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
-printf "  %-4s %-9s %-22s %8s %8s %7s %7s  %-18s %-8s %5s %8s\n" n tau_min "run (dt)" "tol" "wall [s]" "ratio" "unconv" \
+printf "  %-4s %-9s %-22s %8s %8s %7s %6s %7s  %-18s %-8s %5s %8s\n" n tau_min "run (dt)" "tol" "wall [s]" "ratio" "step" "unconv" \
   "stress (diff)" "ref err" "CG" "overlap"
 printf "%s\n" "${summary[@]}"
 echo "  (stress: mean sigma_xy over strain $strain_avg and its difference to the reference at 0.2 tau_min;"
 echo "   ref err: standard error of the reference's 8 block means; ratio: plain wall / stable wall;"
+echo "   step: the wall time of a step against a plain step's;"
 echo "   unconv: solves not converged; CG: iterations per solve; overlap: the largest, of the diameter)"
 # per n, the stable run of the largest ratio whose stress is within 1% of the reference, and the
 # one within the reference's error bar
@@ -143,8 +154,10 @@ awk -F, 'NR > 1 && $2 == "stable" { st[$1 " " $3 " " $12] = $6 }
   END { for (k in st) { split(k, a, " "); if (a[3] != "1e-4" || !((a[1] " " a[2] " 1e-6") in st)) continue
       b = st[a[1] " " a[2] " 1e-6"]; d = (st[k] - b) / b
       printf "  n = %s, dt %s: stable_tol 1e-4 moves the mean stress by %.1e of its value against 1e-6\n", a[1], a[2], d } }' "$csv" | sort
+[ -z "$stiff" ] || echo "$stiff"
 echo "  goals (issue 21): ratio >= 10x for every n with the stable stress within 1% (or the error"
-echo "  bar); CG < 100 per solve; no solve unconverged ($(awk -F, '$2 == "stable" { s += $11 } END { print s + 0 }' "$csv") here)"
+echo "  bar); CG < 100 per solve (also for n = 1.5 with smin 0.001); a step at 50-100 tau_min at"
+echo "  most 10x a plain step; no solve unconverged ($(awk -F, '$2 == "stable" { s += $11 } END { print s + 0 }' "$csv") here)"
 
 plot
 echo "wrote $csv$([ "$csv" != "$root/doc/lub-shear-bench.csv" ] || echo " and doc/lub-shear-bench.png")"
