@@ -16,8 +16,9 @@
    D_p = A |V|^(n+1) / (n+1) (the linear law, A vreg^(n-1) V^2 / 2, below vreg). Phi is strictly
    convex (the mass term), so the minimum is unique, and it is found by Newton's method with a
    line search (Phi is C^1; its Hessian is capped where dF/dV = n F / V diverges as V -> 0 for
-   n < 1 without vreg) and preconditioned (3x3 block-Jacobi) conjugate gradients for the Newton
-   systems, matrix-free: every product is a loop over the pairs.
+   n < 1 without vreg) and preconditioned conjugate gradients for the Newton systems (symmetric
+   3x3-block Gauss-Seidel where the loops run in order, block Jacobi in parallel), matrix-free:
+   every product or sweep is a loop over the pairs.
    The lubrication force of pair p is then F_p(V_p(v)): with it the integrator's next drift is v.
 
    Properties (exact at the solution, to the solver tolerance in practice):
@@ -147,6 +148,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   double gradient(const double *u);
   double product(const double *w, double *out);
   void build_preconditioner();
+  void fit_cg_vectors();
   Sums<2> precondition(double *in, double *out, double alpha = 0.0, double *x = nullptr,
                        const double *dx = nullptr, const double *din = nullptr);
   int newton_direction(double eta, int max_cg);

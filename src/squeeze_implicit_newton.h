@@ -1,6 +1,7 @@
 /* -*- c++ -*- ----------------------------------------------------------
    squeeze-powerlaw: the stable mode's coupled solve: Newton's method with guard rounds, the
-   block-Jacobi preconditioned conjugate gradients for its systems, and the line search.
+   preconditioned conjugate gradients for its systems (symmetric Gauss-Seidel where the loops run
+   in order, block Jacobi in parallel), and the line search.
    SPDX-License-Identifier: GPL-2.0-or-later
 
    Included by squeeze_implicit.h (the definitions of ImplicitSolver's Newton members).
@@ -309,8 +310,8 @@ inline double ImplicitSolver<Exec, Comm>::product(const double *w, double *out)
   return dot.v[0];
 }
 
-// 3x3 blocks of H per owned atom, inverted (held rows and columns: identity); in order also
-// the blocks themselves (symmetric Gauss-Seidel). A pair of an atom with its own image adds
+// 3x3 blocks of H per owned atom, inverted (held rows and columns: 0); in order also the
+// blocks themselves (symmetric Gauss-Seidel). A pair of an atom with its own image adds
 // nothing to H (its two ends move together) and nothing to the block.
 template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::build_preconditioner()
 {
@@ -346,6 +347,17 @@ template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::build_
   }
   atoms_for_each(
       false, SQUEEZE_LAMBDA(const int i) { invert_block(Bl + 6 * i, m + 3 * i); });
+}
+
+// CG's vectors for the owned and ghost atoms, and the direction p = 0
+template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::fit_cg_vectors()
+{
+  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
+  Exec::fit(r, n3);
+  Exec::fit(z, n3);
+  Exec::fit(d, n3);
+  Exec::fit(q, n3);
+  Exec::assign(p, n3, 0.0);
 }
 
 // o = B a for a symmetric block B (xx yy zz xy xz yz)
@@ -543,13 +555,9 @@ inline int ImplicitSolver<Exec, Comm>::newton_direction_sgs(double eta, int max_
   const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
   build_preconditioner();
   if (!sweep_lists_ready) build_sweep_lists();
-  Exec::fit(r, n3);
-  Exec::fit(z, n3);
-  Exec::fit(d, n3);
-  Exec::fit(q, n3);
+  fit_cg_vectors();
   Exec::fit(sweep_vec, n3);
   Exec::fit(ghost_terms, n3);
-  Exec::assign(p, n3, 0.0);
   double *R = Exec::data(r), *Z = Exec::data(z), *D = Exec::data(d), *Q = Exec::data(q),
          *T = Exec::data(sweep_vec), *Et = Exec::data(ghost_terms), *Pv = Exec::data(p);
   const double *G = Exec::data(g);
@@ -591,19 +599,18 @@ inline int ImplicitSolver<Exec, Comm>::newton_direction_sgs(double eta, int max_
   return it;
 }
 
-// out = B^-1 in with the inverted blocks, held components 0; returns the sums in.out, in.in.
+// out = B^-1 in with the inverted blocks (held components 0); returns the sums in.out, in.in.
 // With x: first the CG step x += alpha dx, in -= alpha din, in the same pass over the atoms.
 template <class Exec, class Comm>
 inline Sums<2> ImplicitSolver<Exec, Comm>::precondition(double *in, double *out, double alpha,
                                                         double *x, const double *dx,
                                                         const double *din)
 {
-  const double *Bl = Exec::data(block), *m = mdt;
+  const double *Bl = Exec::data(block);
   const bool step = x != nullptr;
   Sums<2> s;
   atoms_sum(
       SQUEEZE_LAMBDA(const int i, Sums<2> &acc) {
-        const double *B = Bl + 6 * i;
         double *a = in + 3 * i;
         if (step)
           for (int c = 0; c < 3; c++) {
@@ -611,11 +618,8 @@ inline Sums<2> ImplicitSolver<Exec, Comm>::precondition(double *in, double *out,
             a[c] -= alpha * din[3 * i + c];
           }
         double *o = out + 3 * i;
-        o[0] = B[0] * a[0] + B[3] * a[1] + B[4] * a[2];
-        o[1] = B[3] * a[0] + B[1] * a[1] + B[5] * a[2];
-        o[2] = B[4] * a[0] + B[5] * a[1] + B[2] * a[2];
+        block_times(Bl + 6 * i, a, o);    // (0 in held components: B has no rows for them)
         for (int c = 0; c < 3; c++) {
-          if (m[3 * i + c] == 0.0) o[c] = 0.0;
           acc.v[0] += a[c] * o[c];
           acc.v[1] += a[c] * a[c];
         }
@@ -630,13 +634,8 @@ template <class Exec, class Comm>
 inline int ImplicitSolver<Exec, Comm>::newton_direction(double eta, int max_cg)
 {
   if (Exec::in_order) return newton_direction_sgs(eta, max_cg);
-  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
   build_preconditioner();
-  Exec::fit(r, n3);
-  Exec::fit(z, n3);
-  Exec::fit(d, n3);
-  Exec::fit(q, n3);
-  Exec::assign(p, n3, 0.0);
+  fit_cg_vectors();
   double *R = Exec::data(r), *Z = Exec::data(z), *D = Exec::data(d), *Q = Exec::data(q),
          *Pv = Exec::data(p);
   const double *G = Exec::data(g);
