@@ -57,9 +57,10 @@ static const char cite_squeeze_powerlaw[] =
 PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     Pair(lmp), form_given(false), kind(FormKind::OCTAVE), K(nullptr), nflow(nullptr),
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
-    maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL), stable(false),
-    stable_tol(1e-10), stable_iter(50), stable_all(false), vreg_auto_any(false), shares_build(-1),
-    check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
+    maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL),
+    fma_loop(squeeze::host_has_fma()), stable(false), stable_tol(1e-10), stable_iter(50),
+    stable_all(false), vreg_auto_any(false), shares_build(-1), check_every(1000),
+    diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
     outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0),
     outside_warned(false), announce(true)
 {
@@ -158,6 +159,30 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
 
 template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
 void PairSqueezePowerlaw::eval()
+{
+#ifdef SQUEEZE_FMA_CLONE
+  // the default form only (the paper forms and `exact` are for comparisons)
+  if (KIND == FormKind::OCTAVE && fma_loop) return eval_fma<KIND, POW, EVFLAG, NEWTON_PAIR>();
+#endif
+  eval_loop<KIND, POW, EVFLAG, NEWTON_PAIR>();
+}
+
+#ifdef SQUEEZE_FMA_CLONE
+template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+SQUEEZE_TARGET_FMA void PairSqueezePowerlaw::eval_fma()
+{
+  eval_loop<KIND, POW, EVFLAG, NEWTON_PAIR>();
+}
+#endif
+
+// one body for both: eval_fma() must inline it to compile it for its target
+#ifdef SQUEEZE_FMA_CLONE
+#define SQUEEZE_EVAL_LOOP inline __attribute__((always_inline))
+#else
+#define SQUEEZE_EVAL_LOOP inline
+#endif
+template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+SQUEEZE_EVAL_LOOP void PairSqueezePowerlaw::eval_loop()
 {
   const int inum = list->inum;
   const int *const ilist = list->ilist;

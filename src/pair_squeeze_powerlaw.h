@@ -104,6 +104,13 @@ class PairSqueezePowerlaw : public Pair {
   void warn_if_film_exceeds_spheres(int i, int j);
   squeeze::PowKind pow_kind;    // x^n evaluation, chosen in init for the n values in use
   template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void eval();
+  // eval()'s body, compiled as the build asks and, where x86-64 allows, for AVX2 with FMA: the
+  // loop that eval() picks for this CPU (fma_loop)
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+  void eval_loop();
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+  void eval_fma();
+  bool fma_loop;
 
   // stable mode (pair_style ... stable yes): after all other forces, one coupled implicit step
   // of all pairs' dampers, by the internal fix SQUEEZE_STABLE (fix_squeeze_stable.h); in

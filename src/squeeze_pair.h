@@ -171,7 +171,7 @@ SQUEEZE_FUNCTION double pair_force_finish(const PairParams &p, const PairForceSt
   if (pow_in_stage_2(P)) {
     F *= power_n<P>(stage.x, p.n, p.form.power);
     // over- or underflow of the product (TABLE: or of x^n), as geometric_factor() has it
-    if ((!(F < INFINITY) || F == 0.0) && stage.scale != 0.0)
+    if (!positive_finite(F) && stage.scale != 0.0)
       F = std::exp(p.n * std::log(stage.x) + std::log(std::fabs(stage.scale)) + std::log(f));
   }
   capped = F > stage.cap;

@@ -27,7 +27,27 @@
 
 #include "squeeze_pair.h"
 
+/* Where a build targets plain x86-64 (LAMMPS's default flags: SSE2 only), the host styles compile
+   their loop twice: as the build asks, and for AVX2 with FMA, which contracts the polynomials'
+   multiply-adds (about 10% of the pair time: bench/pair-bench.sh). host_has_fma() picks one at
+   run time, as glibc's libm does for its own functions. Forces differ only in rounding. */
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__FMA__) && \
+    !defined(__CUDACC__) && !defined(__HIPCC__) && !defined(SYCL_LANGUAGE_VERSION)
+#define SQUEEZE_FMA_CLONE 1
+#define SQUEEZE_TARGET_FMA __attribute__((target("avx2,fma")))
+#endif
+
 namespace squeeze {
+
+// whether this CPU runs the loops compiled for AVX2 with FMA (SQUEEZE_FMA_CLONE)
+inline bool host_has_fma()
+{
+#ifdef SQUEEZE_FMA_CLONE
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
 
 // The parts of one pair that both loops below share
 namespace partner {

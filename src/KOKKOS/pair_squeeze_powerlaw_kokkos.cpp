@@ -486,6 +486,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.nlocal = nlocal;
   kernel.vflag_global = vflag_global;
   kernel.vflag_atom = vflag_atom;
+  kernel.fma_loop = fma_loop;
 }
 // vreg auto in packings: the CPU class's count_partners() on the device (atomic counts, once per
 // neighbour-list build, then the shares m / z); a full list counts each pair at its own i only

@@ -141,8 +141,23 @@ struct PairSqueezePowerlawKernel {
       ? 64
       : 1;
 
+  int fma_loop = 0;    // host: run pair_loop_fma() (squeeze_pair_loop.h, SQUEEZE_FMA_CLONE)
+
   KOKKOS_INLINE_FUNCTION
   void pair_loop(const int ii, EV_FLOAT &ev) const
+  {
+#ifdef SQUEEZE_FMA_CLONE
+    if (KIND == squeeze::FormKind::OCTAVE && fma_loop) return pair_loop_fma(ii, ev);
+#endif
+    pair_loop_body(ii, ev);
+  }
+
+#ifdef SQUEEZE_FMA_CLONE
+  SQUEEZE_TARGET_FMA void pair_loop_fma(const int ii, EV_FLOAT &ev) const { pair_loop_body(ii, ev); }
+#endif
+
+  KOKKOS_FORCEINLINE_FUNCTION
+  void pair_loop_body(const int ii, EV_FLOAT &ev) const
   {
     auto v_f = ScatterViewHelper<NeedDup_t, decltype(dup_f), decltype(ndup_f)>::get(dup_f, ndup_f);
     auto a_f = v_f.template access<Atomic_t>();
