@@ -384,7 +384,7 @@ inline void build_power_table(double n, std::vector<double> &table)
     const long double centre = 1.0L + (cell + 0.5L) * h;
     // binom(n, k) mc^(n-k) (h/2)^k, term by term
     long double coef = std::pow(centre, static_cast<long double>(n));
-    for (int k = 0; k < power::CELL_STRIDE; ++k) {
+    for (int k = 0; k <= power::DEGREE; ++k) {
       table[static_cast<std::size_t>(cell) * power::CELL_STRIDE + k] = static_cast<double>(coef);
       coef *= (static_cast<long double>(n) - k) / (k + 1) * (0.5L * h) / centre;
     }

@@ -381,7 +381,8 @@ enum class PowKind : int { GENERAL = 0, HALF = 1, ONE = 2, THREE_HALVES = 3, TAB
 namespace power {
   static constexpr int CELL_BITS = 7;    // top 7 mantissa bits pick the cell
   static constexpr int CELLS = 1 << CELL_BITS;
-  static constexpr int CELL_STRIDE = 6;    // degree 5, packed
+  static constexpr int DEGREE = 5;    // estrin5
+  static constexpr int CELL_STRIDE = DEGREE + 1;    // packed (a 64-byte line per cell: no faster)
   static constexpr int EXPONENTS = 2048;    // one entry per biased exponent (0, 2047: unused)
   static constexpr int TABLE_SIZE = CELLS * CELL_STRIDE + EXPONENTS;
 }    // namespace power
