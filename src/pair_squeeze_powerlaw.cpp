@@ -207,9 +207,9 @@ SQUEEZE_EVAL_LOOP void PairSqueezePowerlaw::eval_loop()
     double v(int j, int d) const { return vs[j][d]; }
     double radius(int j) const { return radii[j]; }
     const squeeze::PairParams &params(int j) const { return row[types[j]]; }
-    double stop_rate(const squeeze::PairParams &p, int j) const
+    double inv_stop_rate(const squeeze::PairParams &p, int j) const
     {
-      return p.vreg_auto ? squeeze::stop_rate_for(p, share[i], share[j], dt) : 0.0;
+      return p.vreg_auto ? squeeze::inv_stop_rate_for(p, share[i], share[j], dt) : 0.0;
     }
     void add(int j, const double *fij, const double *del) const
     {
@@ -268,12 +268,12 @@ bool PairSqueezePowerlaw::shares_stale() const
       static_cast<int>(shares.size()) != atom->nlocal + atom->nghost;
 }
 
-// m / z per atom, z its vreg-auto pairs within gapcut + skin now, at a neighbour-list build,
-// counted where the pair is listed, summed on the owner (newton on) and sent to the ghosts.
-// Until the next build no pair moves closer by more than the skin, so every pair that enters
-// gapcut is among them: z bounds the capped pairs of the atom at every step (a count inside
-// gapcut at each step would be exact, at the price of a pass over the list every step: 10 to 70%
-// of the pair time on a suspension).
+// z / m per atom (the inverse of its mass share m / z), z its vreg-auto pairs within gapcut +
+// skin now, at a neighbour-list build, counted where the pair is listed, summed on the owner
+// (newton on) and sent to the ghosts. Until the next build no pair moves closer by more than the
+// skin, so every pair that enters gapcut is among them: z bounds the capped pairs of the atom at
+// every step (a count inside gapcut at each step would be exact, at the price of a pass over the
+// list every step: 10 to 70% of the pair time on a suspension).
 void PairSqueezePowerlaw::count_partners()
 {
   shares_build = neighbor->ncalls;
@@ -301,7 +301,7 @@ void PairSqueezePowerlaw::count_partners()
   }
   if (newton) exchange(shares.data(), 1, false);
   exchange(shares.data(), 1, true);
-  for (int i = 0; i < nall; i++) shares[i] = squeeze::mass_share(mass_of(i), shares[i]);
+  for (int i = 0; i < nall; i++) shares[i] = squeeze::inverse_mass_share(mass_of(i), shares[i]);
 }
 
 // the partner counts' exchanges (width 1): GhostExchange's pack functions
@@ -727,9 +727,10 @@ double PairSqueezePowerlaw::single(int i, int j, int itype, int jtype, double rs
   for (int d = 0; d < 3; d++) dvdx += (v[i][d] - v[j][d]) * (x[i][d] - x[j][d]);
   const double r = std::sqrt(rsq);
   // the partner counts of the last force evaluation (none yet: the pair alone)
-  const double stop = squeeze::stop_rate_for(p, mass_share(i), mass_share(j), update->dt);
+  const double inv_stop =
+      squeeze::inv_stop_rate_for(p, inverse_mass_share(i), inverse_mass_share(j), update->dt);
   squeeze::with_form(kind, squeeze::PowKind::GENERAL, [&](auto form, auto) {
-    fforce = squeeze::pair_fpair<decltype(form)::value>(p, r, radi, radj, dvdx, stop);
+    fforce = squeeze::pair_fpair<decltype(form)::value>(p, r, radi, radj, dvdx, inv_stop);
   });
   return 0.0;
 }

@@ -127,16 +127,17 @@ class PairSqueezePowerlaw : public Pair {
 
   // vreg auto in packings: per atom (owned and ghost) the number z of its vreg-auto pairs that
   // can come inside gapcut before the next neighbour-list build (within gapcut + skin at the
-  // build); such a pair's cap takes the atoms' mass shares m / z (squeeze::stop_rate_for), which
-  // bounds the explicit step of the capped dampers of all pairs together, not of one pair alone
+  // build); such a pair's cap takes the atoms' mass shares m / z (squeeze::inv_stop_rate_for),
+  // which bounds the explicit step of the capped dampers of all pairs together, not of one pair
+  // alone
   bool vreg_auto_any;
-  std::vector<double> shares;    // per atom m / z (m where z = 0)
+  std::vector<double> shares;    // per atom z / m, the inverse mass share (1 / m where z = 0)
   bigint shares_build;           // neighbor->ncalls when the shares were counted
   bool shares_stale() const;
   void count_partners();
-  double mass_share(int i) const
+  double inverse_mass_share(int i) const
   {
-    return i < static_cast<int>(shares.size()) ? shares[i] : mass_of(i);
+    return i < static_cast<int>(shares.size()) ? shares[i] : 1.0 / mass_of(i);
   }
 
   // the partner counts' ghost exchanges (squeeze_exchange.h)

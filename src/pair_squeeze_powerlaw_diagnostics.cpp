@@ -61,11 +61,12 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
       const squeeze::PairParams &p = params[type[i] * stride + type[j]];
       const double reach = radius[i] + radius[j] + p.gapcut;
       if (rsq > reach * reach) continue;
-      const double stop =
-          capping ? squeeze::stop_rate_for(p, mass_share(i), mass_share(j), update->dt) : 0.0;
+      const double inv_stop = capping
+          ? squeeze::inv_stop_rate_for(p, inverse_mass_share(i), inverse_mass_share(j), update->dt)
+          : 0.0;
       tau = std::fmin(tau,
                       squeeze::pair_relaxation_time<KIND>(p, std::sqrt(rsq), radius[i], radius[j],
-                                                          dvdx, mass_of(i), mass_of(j), stop,
+                                                          dvdx, mass_of(i), mass_of(j), inv_stop,
                                                           update->dt, capping));
     }
   }

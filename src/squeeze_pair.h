@@ -76,7 +76,7 @@ struct PairGeometry {
   double inv_s0 = 0.0;    // 1 / s0
   double B = 0.0;         // film radius
   double c = 0.0;         // film parameter B^2 / (R s0) (pair_force: 0 where V = 0, not evaluated)
-  int capped = 0;         // 1: vreg auto capped the force at stop_rate |V| (the linear law)
+  int capped = 0;         // 1: vreg auto capped the force at |V| / inv_stop_rate (the linear law)
 };
 
 // The pair's film at centre distance r: every field of geo but vn and capped. The latency of this
@@ -109,7 +109,8 @@ struct PairForceStage {
   const double *cell;    // f = estrin7(cell, t); nullptr: f is in scale already
   double t;
   double scale;          // the force is scale x^n f, signed: > 0 repulsive (on approach)
-  double cap;            // its magnitude is at most this (vreg auto)
+  double cap_speed;      // vreg auto: its magnitude is at most cap_speed / inv_stop_rate
+  double inv_stop_rate;    // (0: no cap), tested as F inv_stop_rate > cap_speed: no division
   double x;              // the power's argument (geometric_terms) where pow_in_stage_2(P)
 };
 
@@ -121,21 +122,22 @@ SQUEEZE_FUNCTION constexpr bool pow_in_stage_2(PowKind P)
 
 // Stage 1 for a pair already known to be inside gapcut; r: centre distance, dvdx = (v_i - v_j) .
 // (x_i - x_j); fills geo. P must match p.n (or GENERAL).
-// stop_rate = m_eff / dt (stop_rate_for: m_eff of the atoms' mass shares in a packing), used where
-// p.vreg_auto is set: there the force is at most stop_rate |V|, the force that stops the pair's
-// relative motion within one step (alone; in a packing its share of it). That is the
+// inv_stop_rate = dt / m_eff (inv_stop_rate_for: m_eff of the atoms' mass shares in a packing; 0:
+// no cap), used where p.vreg_auto is set: there the force is at most |V| / inv_stop_rate =
+// m_eff |V| / dt, the force that stops the pair's relative motion within one step (alone; in a
+// packing its share of it). That is the
 // linear law below the speed V* = (A dt / m_eff)^(1/(1-n)) at which A V^n = m_eff V / dt (A: the
 // force per unit V^n at this gap), found without a power: for n < 1, dF/dV = n F / V would
 // otherwise grow without bound as V -> 0 and the plain mode would chatter. V* -> 0 as dt -> 0.
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION PairForceStage pair_force_stage(const PairParams &p, double r, double radi,
                                                  double radj, double dvdx, PairGeometry &geo,
-                                                 double stop_rate = 0.0)
+                                                 double inv_stop_rate = 0.0)
 {
   pair_film(p, r, radi, radj, geo);
   geo.vn = -dvdx * geo.rinv;
   geo.capped = 0;
-  PairForceStage stage = {nullptr, 0.0, 0.0, INFINITY, 1.0};
+  PairForceStage stage = {nullptr, 0.0, 0.0, 0.0, 0.0, 1.0};
   if (geo.vn == 0.0) {
     geo.c = 0.0;
     return stage;
@@ -152,7 +154,10 @@ SQUEEZE_FUNCTION PairForceStage pair_force_stage(const PairParams &p, double r, 
     g = geometric_factor<P>(speed, p.vreg, p.n, geo.B, geo.s0, geo.inv_s0, p.form.power);
   }
   stage.scale = std::copysign(p.prefactor * g, geo.vn);
-  if (p.vreg_auto && stop_rate > 0.0) stage.cap = stop_rate * speed;
+  if (p.vreg_auto) {
+    stage.cap_speed = speed;
+    stage.inv_stop_rate = inv_stop_rate;
+  }
   if (KIND == FormKind::OCTAVE) {
     stage.cell = octave_cell(p.form, geo.c, stage.t);
     if (stage.cell) return stage;
@@ -174,8 +179,8 @@ SQUEEZE_FUNCTION double pair_force_finish(const PairParams &p, const PairForceSt
     if (!positive_finite(F) && stage.scale != 0.0)
       F = std::exp(p.n * std::log(stage.x) + std::log(std::fabs(stage.scale)) + std::log(f));
   }
-  capped = F > stage.cap;
-  if (capped) F = stage.cap;
+  capped = F * stage.inv_stop_rate > stage.cap_speed;
+  if (capped) F = stage.cap_speed / stage.inv_stop_rate;
   return std::copysign(F, stage.scale);
 }
 
@@ -189,66 +194,71 @@ SQUEEZE_FUNCTION double pair_force_finish(const PairParams &p, const PairForceSt
 // Stage 1 of pair_fpair(): force and cap divided by r
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION PairForceStage pair_fpair_stage(const PairParams &p, double r, double radi,
-                                                 double radj, double dvdx, double stop_rate = 0.0)
+                                                 double radj, double dvdx,
+                                                 double inv_stop_rate = 0.0)
 {
   PairGeometry geo;
-  PairForceStage stage = pair_force_stage<KIND, P>(p, r, radi, radj, dvdx, geo, stop_rate);
+  PairForceStage stage = pair_force_stage<KIND, P>(p, r, radi, radj, dvdx, geo, inv_stop_rate);
   stage.scale *= geo.rinv;
-  stage.cap *= geo.rinv;
+  stage.cap_speed *= geo.rinv;
   return stage;
 }
 
 // Signed force magnitude (> 0 repulsive: on approach); see pair_force_stage()
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double pair_force(const PairParams &p, double r, double radi, double radj,
-                                   double dvdx, PairGeometry &geo, double stop_rate = 0.0)
+                                   double dvdx, PairGeometry &geo, double inv_stop_rate = 0.0)
 {
-  const PairForceStage stage = pair_force_stage<KIND, P>(p, r, radi, radj, dvdx, geo, stop_rate);
+  const PairForceStage stage =
+      pair_force_stage<KIND, P>(p, r, radi, radj, dvdx, geo, inv_stop_rate);
   return pair_force_finish<KIND, P>(p, stage, geo.capped);
 }
 
 // fpair such that the force on i is fpair * (x_i - x_j): the plain force
 template <FormKind KIND, PowKind P = PowKind::GENERAL>
 SQUEEZE_FUNCTION double pair_fpair(const PairParams &p, double r, double radi, double radj,
-                                   double dvdx, double stop_rate = 0.0)
+                                   double dvdx, double inv_stop_rate = 0.0)
 {
-  return pair_force_finish<KIND, P>(p, pair_fpair_stage<KIND, P>(p, r, radi, radj, dvdx, stop_rate));
+  return pair_force_finish<KIND, P>(
+      p, pair_fpair_stage<KIND, P>(p, r, radi, radj, dvdx, inv_stop_rate));
 }
 
-// The cap of vreg auto for pair_force(), computed only where the pair's parameters ask for it:
-// m_eff / dt with m_eff = si sj / (si + sj) of the atoms' mass shares s = m / z, z an atom's
-// number of capped pairs (the pair alone: its reduced mass). Why shares: the explicit step of all
-// capped dampers C = sum_p c_p a_p a_p^T (a_p: +e on i, -e on j) together has
+// The cap of vreg auto for pair_force(), as its inverse, computed only where the pair's parameters
+// ask for it: dt / m_eff = (wi + wj) dt with m_eff = si sj / (si + sj) of the atoms' mass shares
+// s = m / z, z an atom's number of capped pairs (the pair alone: its reduced mass), held as the
+// inverse shares w = 1 / s, so that the pair loop divides only where the cap acts. Why shares:
+// the explicit step of all capped dampers C = sum_p c_p a_p a_p^T (a_p: +e on i, -e on j)
+// together has
 //   dt lambda_max(M^-1 C) <= 2 dt max_i sum_{p at i} c_p / m_i
 //                         <= 2 max_i sum_{p at i} s_i / m_i = 2
 // (m_eff <= s_i), so no mode grows; with s = m a crystal's modes grow (dt lambda = 4 for fcc).
-SQUEEZE_FUNCTION double stop_rate_for(const PairParams &p, double si, double sj, double dt)
+SQUEEZE_FUNCTION double inv_stop_rate_for(const PairParams &p, double wi, double wj, double dt)
 {
-  return p.vreg_auto ? si * sj / ((si + sj) * dt) : 0.0;
+  return p.vreg_auto ? (wi + wj) * dt : 0.0;
 }
 
-// an atom's mass share for stop_rate_for(): m / z for z capped pairs (none counted: m)
-SQUEEZE_FUNCTION double mass_share(double m, double z)
+// an atom's inverse mass share for inv_stop_rate_for(): z / m for z capped pairs (none: 1 / m)
+SQUEEZE_FUNCTION double inverse_mass_share(double m, double z)
 {
-  return z > 1.0 ? m / z : m;
+  return (z > 1.0 ? z : 1.0) / m;
 }
 
 // The pair's relaxation time mu / (dF/dV) at its state, the law as the run's mode applies it
-// (INFINITY at V = 0): the plain mode (capping) with the cap `stop` of vreg auto (stop_rate_for;
-// 0: none), the stable mode (no cap) with its low-speed law for n < 1 (implicit_damping). The
-// body of tau_min in both styles.
+// (INFINITY at V = 0): the plain mode (capping) with the cap of vreg auto (inv_stop: see
+// inv_stop_rate_for; 0: none), the stable mode (no cap) with its low-speed law for n < 1
+// (implicit_damping). The body of tau_min in both styles.
 template <FormKind KIND>
 SQUEEZE_FUNCTION double pair_relaxation_time(const PairParams &p, double r, double radi,
                                              double radj, double dvdx, double mi, double mj,
-                                             double stop, double dt, bool capping)
+                                             double inv_stop, double dt, bool capping)
 {
   PairGeometry geo;
-  double F = pair_force<KIND>(p, r, radi, radj, dvdx, geo, stop);
+  double F = pair_force<KIND>(p, r, radi, radj, dvdx, geo, inv_stop);
   const double speed = geo.vn > 0.0 ? geo.vn : -geo.vn;
   if (speed == 0.0) return INFINITY;
   if (F < 0.0) F = -F;
-  // a pair capped by vreg auto follows the linear law F = stop |V|: its slope is stop
-  double damping = geo.capped ? stop : damping_coefficient(F, speed, p.n, p.vreg, 0.0);
+  // a pair capped by vreg auto follows the linear law F = |V| / inv_stop: that is its slope
+  double damping = geo.capped ? 1.0 / inv_stop : damping_coefficient(F, speed, p.n, p.vreg, 0.0);
   const double mu = mi * mj / (mi + mj);
   if (!capping) damping = implicit_damping(damping, p.n, mu, dt);
   return relaxation_time(mu, damping);

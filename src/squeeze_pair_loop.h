@@ -16,7 +16,7 @@
      int j(int jj)                          the jj-th neighbour, NEIGHMASK applied
      double x(int j, int d), v(int j, int d), radius(int j)
      const PairParams &params(int j)        the type pair (i, j)
-     double stop_rate(const PairParams &, int j)     vreg auto's cap (stop_rate_for), else 0
+     double inv_stop_rate(const PairParams &, int j) vreg auto's cap (inv_stop_rate_for), else 0
      void add(int j, const double *f, const double *del)
                                             force f on i from j at del = x_i - x_j: scatter -f
                                             on j where the style does, and tally
@@ -112,7 +112,7 @@ template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
         const PairParams &p = partners.params(j);
         near_stage[k] = pair_fpair_stage<KIND, P>(p, std::sqrt(del[3]), radi, partners.radius(j),
                                                   partner::approach(partners, vi, j, del),
-                                                  partners.stop_rate(p, j));
+                                                  partners.inv_stop_rate(p, j));
       }
 
       for (int k = 0; k < near; k++) {
@@ -141,7 +141,7 @@ template <FormKind KIND, PowKind P> struct PartnerLoop<KIND, P, 1> {
       if (rsq > reach * reach) continue;
       const double fpair = pair_fpair<KIND, P>(p, std::sqrt(rsq), radi, radj,
                                                partner::approach(partners, vi, j, del),
-                                               partners.stop_rate(p, j));
+                                               partners.inv_stop_rate(p, j));
       partner::add(partners, j, del, fpair, sum);
     }
   }

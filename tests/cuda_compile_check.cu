@@ -38,7 +38,7 @@ struct DevicePartners {
   __host__ __device__ double v(int j, int d) const { return vs[3 * j + d]; }
   __host__ __device__ double radius(int j) const { return radii[j]; }
   __host__ __device__ const squeeze::PairParams &params(int) const { return *p; }
-  __host__ __device__ double stop_rate(const squeeze::PairParams &, int) const { return 0.0; }
+  __host__ __device__ double inv_stop_rate(const squeeze::PairParams &, int) const { return 0.0; }
   __host__ __device__ void add(int j, const double *fij, const double *) const
   {
     for (int d = 0; d < 3; d++) f[3 * j + d] -= fij[d];    // a compile check: no atomics here

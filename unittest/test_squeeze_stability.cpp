@@ -126,10 +126,11 @@ TEST(Extremes, AutomaticLowSpeedLawStopsWithinAStepAtMost)
   squeeze::FilmFormStore store;
   auto p = params_for(0.5, 1.0, 0.5, 1e-6, 0.0, store);
   p.vreg_auto = 1;
-  const double r = 2.01, stop = 0.5 / 1e-3;    // m_eff = 0.5, dt = 1e-3
+  const double r = 2.01, stop = 0.5 / 1e-3;    // m_eff / dt: m_eff = 0.5, dt = 1e-3
   for (double V : {1e-12, 1e-6, 1e-3, 1.0, 1e3}) {
     const double plain = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, 1.0, 1.0, -r * V, 0.0) * r;
-    const double capped = squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, 1.0, 1.0, -r * V, stop) * r;
+    const double capped =
+        squeeze::pair_fpair<squeeze::FormKind::EXACT>(p, r, 1.0, 1.0, -r * V, 1.0 / stop) * r;
     EXPECT_EQ(capped, std::fmin(plain, stop * V)) << "V=" << V;
   }
 }

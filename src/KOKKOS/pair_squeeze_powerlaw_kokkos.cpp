@@ -262,7 +262,7 @@ template <class DeviceType> struct SqueezePairScan {
   typename AT::t_float_1d_randomread radius, rmass;
   typename AT::t_int_1d_randomread type;
   typename SqueezeParamsDual<DeviceType>::t_dev_const params;
-  Kokkos::View<const double *, DeviceType> shares;    // vreg auto: mass shares m / z
+  Kokkos::View<const double *, DeviceType> shares;    // vreg auto: inverse mass shares z / m
   double dt;
 
   // pair (i, its jj-th neighbour) within gapcut: j, centre distance r, (v_i - v_j) . (x_i - x_j)
@@ -307,10 +307,10 @@ struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
       const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
       // (the shares exist only where a pair has vreg auto)
       const auto &s = this->shares;
-      const double stop = capping && p.vreg_auto ? squeeze::stop_rate_for(p, s[i], s[j], this->dt)
-                                                 : 0.0;
+      const double inv_stop =
+          capping && p.vreg_auto ? squeeze::inv_stop_rate_for(p, s[i], s[j], this->dt) : 0.0;
       const double t = squeeze::pair_relaxation_time<KIND>(
-          p, r, this->radius[i], this->radius[j], dvdx, m[i], m[j], stop, this->dt, capping);
+          p, r, this->radius[i], this->radius[j], dvdx, m[i], m[j], inv_stop, this->dt, capping);
       if (t < tau) tau = t;
     }
   }
@@ -489,7 +489,8 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.fma_loop = fma_loop;
 }
 // vreg auto in packings: the CPU class's count_partners() on the device (atomic counts, once per
-// neighbour-list build, then the shares m / z); a full list counts each pair at its own i only
+// neighbour-list build, then the inverse shares z / m); a full list counts each pair at its own i
+// only
 template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_partners_kk()
 {
   shares_build = neighbor->ncalls;
@@ -528,7 +529,7 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
   auto m_ = rmass;
   Kokkos::parallel_for(
       Kokkos::RangePolicy<DeviceType>(0, nall),
-      KOKKOS_LAMBDA(const int i) { z(i) = squeeze::mass_share(m_(i), z(i)); });
+      KOKKOS_LAMBDA(const int i) { z(i) = squeeze::inverse_mass_share(m_(i), z(i)); });
   // the host copy, for single() and shares_stale()
   auto host = Kokkos::create_mirror_view(d_shares);
   Kokkos::deep_copy(host, d_shares);

@@ -79,7 +79,7 @@ struct PairSqueezePowerlawKernel {
   typename AT::t_v_array_randomread v;
   typename AT::t_float_1d_randomread radius;
   typename AT::t_float_1d_randomread rmass;           // for vreg auto (atom_style sphere has rmass)
-  Kokkos::View<const double *, DeviceType> shares;    // vreg auto: mass shares m / z
+  Kokkos::View<const double *, DeviceType> shares;    // vreg auto: inverse mass shares z / m
   double dt = 0.0;
   typename AT::t_int_1d_randomread type;
   SqueezeForceScatter<DeviceType, Dup> dup_f;
@@ -119,10 +119,11 @@ struct PairSqueezePowerlawKernel {
     {
       return row[kernel.type[j]];
     }
-    KOKKOS_INLINE_FUNCTION double stop_rate(const squeeze::PairParams &p, int j) const
+    KOKKOS_INLINE_FUNCTION double inv_stop_rate(const squeeze::PairParams &p, int j) const
     {
-      return p.vreg_auto ? squeeze::stop_rate_for(p, kernel.shares[i], kernel.shares[j], kernel.dt)
-                         : 0.0;
+      return p.vreg_auto
+          ? squeeze::inv_stop_rate_for(p, kernel.shares[i], kernel.shares[j], kernel.dt)
+          : 0.0;
     }
     KOKKOS_INLINE_FUNCTION void add(int j, const double *fij, const double *del) const
     {
