@@ -59,8 +59,8 @@ PairSqueezePowerlaw::PairSqueezePowerlaw(LAMMPS *lmp) :
     gapcut(nullptr), smin_in(nullptr), vreg_in(nullptr), film_value(nullptr), film_mode(nullptr),
     maxrad(nullptr), atom_ntypes(0), pow_kind(squeeze::PowKind::GENERAL),
     fma_loop(squeeze::host_has_fma()), stable(false), stable_tol(1e-10), stable_iter(50),
-    stable_all(false), vreg_auto_any(false), shares_build(-1), check_every(1000),
-    diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
+    stable_all(false), stable_serial(StableSerial::AUTO), vreg_auto_any(false), shares_build(-1),
+    check_every(1000), diagnose_next(true), dt_warned(false), tau_min(INFINITY), tau_reported(0.0),
     outside_run(0.0), outside_all(0.0), outside_cmin(INFINITY), outside_cmax(0.0),
     outside_warned(false), announce(true)
 {
@@ -343,7 +343,7 @@ void PairSqueezePowerlaw::check_radii_against_cutoff()
 
 /* ----------------------------------------------------------------------
    pair_style squeeze/powerlaw [coeffs FILE] [form NAME] [stable yes|no] [stable_tol X]
-     [stable_iter N] [stable_pairs stiff|all] [check N]
+     [stable_iter N] [stable_pairs stiff|all] [stable_serial auto|yes|no] [check N]
 ------------------------------------------------------------------------- */
 
 void PairSqueezePowerlaw::settings(int narg, char **arg)
@@ -354,6 +354,7 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
   stable_tol = 1e-10;
   stable_iter = 50;
   stable_all = false;
+  stable_serial = StableSerial::AUTO;
   check_every = 1000;
   kind = FormKind::OCTAVE;
   int iarg = 0;
@@ -394,6 +395,19 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
                    "explicit step cannot take are solved together) or all, got {}",
                    which);
       stable_all = which == "all";
+    } else if (key == "stable_serial") {
+      const std::string which = arg[iarg + 1];
+      if (which == "auto")
+        stable_serial = StableSerial::AUTO;
+      else if (which == "yes")
+        stable_serial = StableSerial::YES;
+      else if (which == "no")
+        stable_serial = StableSerial::NO;
+      else
+        error->all(FLERR,
+                   "pair_style squeeze/powerlaw: stable_serial must be auto, yes or no (the kk "
+                   "style's solve in order on one host thread), got {}",
+                   which);
     } else if (key == "check") {
       check_every = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (check_every < 0)
@@ -405,7 +419,8 @@ void PairSqueezePowerlaw::settings(int narg, char **arg)
       error->all(
           FLERR,
           "pair_style squeeze/powerlaw: unknown keyword {}, expected coeffs FILE, form NAME, "
-          "stable yes/no, stable_tol X, stable_iter N, stable_pairs stiff/all or check N",
+          "stable yes/no, stable_tol X, stable_iter N, stable_pairs stiff/all, stable_serial "
+          "auto/yes/no or check N",
           key);
     }
     iarg += 2;

@@ -65,6 +65,12 @@ class PairSqueezePowerlaw : public Pair {
     set.stiff_only = !stable_all;
     return set;
   }
+  // stable_serial: whether the kk style's solve runs in order on one host thread (auto: with one
+  // thread, or below STABLE_SERIAL_PAIRS pairs inside gapcut on every rank); the CPU style's
+  // always does
+  enum class StableSerial { AUTO, YES, NO };
+  StableSerial stable_serial_mode() const { return stable_serial; }
+  static constexpr int STABLE_SERIAL_PAIRS = 30000;
 
   // vreg as stored per type pair: >= 0 a speed; VREG_AUTO: the linear law below the speed at
   // which the pair would stop within one step (squeeze::pair_force); VREG_DEFAULT: auto for
@@ -119,6 +125,7 @@ class PairSqueezePowerlaw : public Pair {
   double stable_tol;            // relative residual of the solve
   int stable_iter;              // Newton iterations per solve
   bool stable_all;              // stable_pairs all: every pair coupled (default stiff: the split)
+  StableSerial stable_serial;    // kk only (see stable_serial_mode)
   bool implicit_now() const;    // stable yes and dynamics (minimisation: plain forces)
   class FixSqueezeStable *stable_fix = nullptr;    // made at init_style
   virtual class FixSqueezeStable *add_stable_fix();

@@ -385,6 +385,8 @@ TEST(Errors, PairStyleAndFile)
       HasSubstr("pair_style squeeze/powerlaw: coefficient file no-such-file.sqz not found"));
   EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw smooth yes"}),
               HasSubstr("pair_style squeeze/powerlaw: unknown keyword smooth"));
+  EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw stable yes stable_serial maybe"}),
+              HasSubstr("pair_style squeeze/powerlaw: stable_serial must be auto, yes or no"));
   EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw form C7"}),
               HasSubstr("unknown form 'C7'"));
   EXPECT_THAT(error_of(SPHERES, {"pair_style squeeze/powerlaw coeffs " + file + " form OCTAVE"}),

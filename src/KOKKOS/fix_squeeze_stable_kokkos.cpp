@@ -7,6 +7,7 @@
 
 #include "atom_kokkos.h"
 #include "atom_masks.h"
+#include "comm.h"
 #include "force.h"
 #include "neighbor.h"
 #include "neigh_list_kokkos.h"
@@ -14,6 +15,8 @@
 #include "squeeze_dispatch.h"
 #include "squeeze_kokkos_exchange.h"
 #include "update.h"
+
+#include <type_traits>
 
 using namespace LAMMPS_NS;
 using squeeze::FormKind;
@@ -68,11 +71,13 @@ template <class DeviceType> bool FixSqueezeStableKokkos<DeviceType>::copy_solve_
 
 namespace {
 // the solver's communication: device arrays through the fix's ghost exchange, MPI sums (no
-// exchange where the solve has no ghosts: one rank)
+// exchange where the solve has no ghosts: one rank). host_flags: the solver's atom flags are in
+// host memory, so that the exchanges can be restricted to the coupled pairs' atoms as the CPU
+// style's are; otherwise every atom travels (the device buffers' copies).
 template <class DeviceType> struct SqueezeKokkosComm {
   FixSqueezeStableKokkos<DeviceType> *fix;
   MPI_Comm world;
-  bool newton, ghosts;
+  bool newton, ghosts, host_flags;
   void forward(double *data, int width)
   {
     if (ghosts) fix->exchange_device(data, width, true);
@@ -85,7 +90,34 @@ template <class DeviceType> struct SqueezeKokkosComm {
   {
     MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
   }
-  void restrict_to(const double *) {}    // every atom travels (the device buffers' copies)
+  void restrict_to(const double *atom_flags)
+  {
+    if (ghosts && host_flags) fix->restrict_exchange(atom_flags);
+  }
+};
+
+template <class DeviceType>
+constexpr bool host_memory =
+    std::is_same<typename DeviceType::memory_space, Kokkos::HostSpace>::value;
+
+// the in-order solve where the memory is the host's (HOST); never called otherwise
+template <bool HOST> struct InOrderSolve {
+  template <class Comm, class... Args> static squeeze::ImplicitStats run(Comm &, Args...)
+  {
+    return squeeze::ImplicitStats();
+  }
+};
+template <> struct InOrderSolve<true> {
+  template <class Comm>
+  static squeeze::ImplicitStats run(Comm &comm, squeeze::ImplicitPair *pairs, int npairs,
+                                    int nlocal, int nall, const double *mdt, double *u,
+                                    squeeze::ImplicitWorkspace<squeeze::SerialExec> &work,
+                                    const squeeze::ImplicitSettings &set)
+  {
+    squeeze::ImplicitSolver<squeeze::SerialExec, Comm> solver(pairs, npairs, nlocal, nall, mdt,
+                                                              comm, work);
+    return solver.solve(u, set);
+  }
 };
 }    // namespace
 
@@ -159,11 +191,37 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::stable_step
     build_implicit_pairs_kk<decltype(form)::value, decltype(pow)::value>(images);
   });
 
-  SqueezeKokkosComm<DeviceType> kc{this, world, force->newton_pair != 0, !images};
-  squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(
-      d_ipairs.data(), n_ipairs, nlocal, images ? nlocal : nall, d_mdt.data(), kc, d_iwork);
-  record_solve(solver.solve(d_usol.data(), pair->stable_settings()));
+  const int solve_nall = images ? nlocal : nall;
+  const bool in_order = solve_in_order(n_ipairs);
+  SqueezeKokkosComm<DeviceType> kc{this, world, force->newton_pair != 0, !images, in_order};
+  if (in_order) {
+    record_solve(InOrderSolve<host_memory<DeviceType>>::run(kc, d_ipairs.data(), n_ipairs, nlocal,
+                                                            solve_nall, d_mdt.data(), d_usol.data(),
+                                                            h_iwork, pair->stable_settings()));
+  } else {
+    squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(
+        d_ipairs.data(), n_ipairs, nlocal, solve_nall, d_mdt.data(), kc, d_iwork);
+    record_solve(solver.solve(d_usol.data(), pair->stable_settings()));
+  }
   implicit_forces_kk(vflag, images);
+}
+
+// stable_serial: in host memory (OpenMP, Serial) the solve can run as the CPU style's, on the same
+// arrays: its loops in order on this thread, with its symmetric Gauss-Seidel preconditioner
+// (about half the CG iterations of block Jacobi) and without a kernel launch per pass. With one
+// thread that is faster at every size; with more, below about 30,000 pairs per rank (measured
+// with 2 threads: bench/kokkos-size-bench.sh), where the launches (hundreds per solve) and not
+// the pairs set the step's time. The choice is the same on every rank (the two solvers'
+// collective calls differ).
+template <class DeviceType> bool FixSqueezeStableKokkos<DeviceType>::solve_in_order(int npairs)
+{
+  using Mode = PairSqueezePowerlaw::StableSerial;
+  const Mode mode = pair->stable_serial_mode();
+  if (!host_memory<DeviceType> || mode == Mode::NO) return false;
+  if (mode == Mode::YES || typename DeviceType::execution_space().concurrency() == 1) return true;
+  int most = npairs;
+  if (comm->nprocs > 1) MPI_Allreduce(&npairs, &most, 1, MPI_INT, MPI_MAX, world);
+  return most < PairSqueezePowerlaw::STABLE_SERIAL_PAIRS;
 }
 
 // The pairs inside gapcut, in list order: a count per list entry, its prefix sum, then the pairs

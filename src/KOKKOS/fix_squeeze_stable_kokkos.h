@@ -48,9 +48,11 @@ template <class DeviceType> class FixSqueezeStableKokkos : public FixSqueezeStab
   Kokkos::View<int *, DeviceType> d_image_owner;    // solve_images() in DeviceType's memory
   bigint image_owner_build = -1;                    // neighbor->ncalls when it was copied
   bool copy_solve_images();
+  bool solve_in_order(int npairs);    // stable_serial
   Kokkos::View<squeeze::ImplicitPair *, DeviceType> d_ipairs;
   int n_ipairs = 0;
   squeeze::ImplicitWorkspace<Exec> d_iwork;
+  squeeze::ImplicitWorkspace<squeeze::SerialExec> h_iwork;    // one host thread: in order
 };
 
 }    // namespace LAMMPS_NS
