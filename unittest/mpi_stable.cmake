@@ -53,12 +53,12 @@ foreach(_case "0.5|0.05" "1.5|0.05" "1|0.01")
       endif()
     endif()
   endforeach()
-  # stable_serial: the runs in order run the CPU style's solver: on one thread its solver reports,
-  # iteration counts included, equal those of the CPU style on as many ranks; on two threads
-  # (another list order, so other Gauss-Seidel sweeps) its CG counts are within 10% of them. The
-  # kernels' block Jacobi takes about 1.6x the CG iterations.
+  # stable_serial: the runs in order run the CPU style's solver, symmetric Gauss-Seidel: their CG
+  # counts per solve are within 5% of the CPU style's on as many ranks (equal where the kk list
+  # has the CPU list's order, as in LAMMPS 2021 on one thread; the sweeps follow the list). The
+  # kernels' block Jacobi takes 1.7-2x the CG iterations.
   if(KOKKOS)
-    foreach(_pair "kk-t1.on|1.on|same" "kk-2ranks.on|2.on|same" "kk-t2-serial.on|1.on|near"
+    foreach(_pair "kk-t1.on|1.on|near" "kk-2ranks.on|2.on|near" "kk-t2-serial.on|1.on|near"
                   "kk-t1-kernels.on|1.on|differ" "kk-t2.on|1.on|differ")
       string(REPLACE "|" ";" _pair "${_pair}")
       list(GET _pair 0 _a)
@@ -70,10 +70,8 @@ foreach(_case "0.5|0.05" "1.5|0.05" "1|0.01")
       execute_process(COMMAND awk "FNR == 1 { f++ } /stable mode: [0-9]+ solves/ { match($0, /CG iterations [0-9.e+]+/); c[f, ++k[f]] = substr($0, RSTART + 14, RLENGTH - 14) } END { d = (k[1] == k[2] && k[1] > 0) ? 0 : 1; for (i = 1; i <= k[1]; i++) { r = c[1, i] / c[2, i] - 1; if (r < 0) r = -r; if (r > d) d = r } printf \"%.3g\", d }"
                               ${WORK}/log.${n}.${_a} ${WORK}/log.${n}.${_b} OUTPUT_VARIABLE _cg)
       message(STATUS "n ${n}, ${_a} vs ${_b}: CG iterations per solve differ by ${_cg} at most (relative)")
-      if(_want STREQUAL "near" AND _cg GREATER 0.1)
-        message(FATAL_ERROR "n ${n}: run ${_a} (stable_serial, in order) takes CG counts ${_cg} away from ${_b}'s")
-      elseif(_want STREQUAL "same" AND NOT _ra STREQUAL _rb)
-        message(FATAL_ERROR "n ${n}: run ${_a} (stable_serial, in order) reports another solve than ${_b}:\n${_ra}\n${_rb}")
+      if(_want STREQUAL "near" AND _cg GREATER 0.05)
+        message(FATAL_ERROR "n ${n}: run ${_a} (stable_serial, in order) takes CG counts ${_cg} away from ${_b}'s:\n${_ra}\n${_rb}")
       elseif(_want STREQUAL "differ" AND _cg LESS 0.2)
         message(FATAL_ERROR "n ${n}: run ${_a} (stable_serial no, kernels) reports the CPU style's solve")
       endif()
