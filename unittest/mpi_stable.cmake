@@ -1,7 +1,8 @@
 # Runs in.mpi-stable (stable yes) on 1, 2 and 4 MPI ranks, newton on and off, for n = 0.5 and 1.5
 # at dt = 0.05 (most pairs coupled) and n = 1 at dt = 0.01 (1.4 tau_min: about 12% coupled, so the
-# solver's loops run over the coupled pairs' atoms, found across the ranks), and with -DKOKKOS=ON also squeeze/powerlaw/kk (1 and 2 threads, a full list with newton off,
-# 2 ranks): final positions and velocities within 1e-9 of the CPU style on 1 rank (the solver
+# solver's loops run over the coupled pairs' atoms, found across the ranks), and with -DKOKKOS=ON
+# also squeeze/powerlaw/kk (1 and 2 threads, full lists with newton off, 2 ranks; the solve in
+# order, stable_serial auto, and as kernels, no): final positions and velocities within 1e-9 of the CPU style on 1 rank (the solver
 # tolerance is 1e-13), and tau_min from compute pair the same in every run to 1e-7 (it was
 # summed over the ranks).
 # cmake -DLMP=... -DMPIEXEC=... -DDECK=... -DWORK=... [-DKOKKOS=ON] -P mpi_stable.cmake
@@ -19,6 +20,7 @@ if(KOKKOS)
   list(APPEND _runs "kk-t1.on|1|on|-k,on,t,1,-sf,kk" "kk-t1-kernels.on|1|on|-k,on,t,1,-sf,kk,-var,serial,no"
        "kk-t2.on|1|on|-k,on,t,2,-sf,kk,-var,serial,no" "kk-t2-serial.on|1|on|-k,on,t,2,-sf,kk"
        "kk-t2-full.off|1|off|-k,on,t,2,-sf,kk,-pk,kokkos,newton,off,neigh,full,-var,serial,no"
+       "kk-t1-full.off|1|off|-k,on,t,1,-sf,kk,-pk,kokkos,newton,off,neigh,full"
        "kk-2ranks.on|2|on|-k,on,t,1,-sf,kk" "kk-2ranks-kernels.on|2|on|-k,on,t,1,-sf,kk,-var,serial,no")
 endif()
 foreach(_case "0.5|0.05" "1.5|0.05" "1|0.01")
@@ -58,7 +60,7 @@ foreach(_case "0.5|0.05" "1.5|0.05" "1|0.01")
   # has the CPU list's order, as in LAMMPS 2021 on one thread; the sweeps follow the list). The
   # kernels' block Jacobi takes 1.7-2x the CG iterations.
   if(KOKKOS)
-    foreach(_pair "kk-t1.on|1.on|near" "kk-2ranks.on|2.on|near" "kk-t2-serial.on|1.on|near"
+    foreach(_pair "kk-t1.on|1.on|near" "kk-2ranks.on|2.on|near" "kk-t2-serial.on|1.on|near" "kk-t1-full.off|1.off|near"
                   "kk-t1-kernels.on|1.on|differ" "kk-t2.on|1.on|differ")
       string(REPLACE "|" ";" _pair "${_pair}")
       list(GET _pair 0 _a)
