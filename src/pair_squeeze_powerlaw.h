@@ -68,7 +68,7 @@ class PairSqueezePowerlaw : public Pair {
   // stable_serial: whether the kk style's solve runs in order on one host thread (auto: with one
   // thread, or below STABLE_SERIAL_PAIRS pairs inside gapcut on every rank); the CPU style's
   // always does
-  enum class StableSerial { AUTO, YES, NO };
+  enum class StableSerial { AUTO = 0, YES = 1, NO = 2 };    // (restart files: these values)
   StableSerial stable_serial_mode() const { return stable_serial; }
   static constexpr int STABLE_SERIAL_PAIRS = 30000;
 

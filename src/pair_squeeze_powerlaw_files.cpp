@@ -157,8 +157,10 @@ void PairSqueezePowerlaw::write_restart_settings(FILE *fp)
   fwrite(coeff_request.data(), sizeof(char), len, fp);
   fwrite(&given, sizeof(int), 1, fp);
   fwrite(&k, sizeof(int), 1, fp);
-  // stable: 0 no, 1 yes (stable_pairs stiff), 2 yes with stable_pairs all
-  const int mode[3] = {stable ? (stable_all ? 2 : 1) : 0, check_every, stable_iter};
+  // stable: 0 no, 1 yes (stable_pairs stiff), 2 yes with stable_pairs all; plus 4 x stable_serial
+  // (0 auto, 1 yes, 2 no: files written before the keyword read as auto)
+  const int serial = static_cast<int>(stable_serial);
+  const int mode[3] = {(stable ? (stable_all ? 2 : 1) : 0) + 4 * serial, check_every, stable_iter};
   fwrite(mode, sizeof(int), 3, fp);
   fwrite(&stable_tol, sizeof(double), 1, fp);
 }
@@ -179,6 +181,12 @@ void PairSqueezePowerlaw::read_restart_settings(FILE *fp)
   }
   MPI_Bcast(mode, 3, MPI_INT, 0, world);
   MPI_Bcast(&tol, 1, MPI_DOUBLE, 0, world);
+  const int serial = mode[0] / 4;
+  if (serial < 0 || serial > 2)
+    error->all(FLERR, "pair_style squeeze/powerlaw: restart file holds stable mode {}, expected 0-11",
+               mode[0]);
+  stable_serial = static_cast<StableSerial>(serial);
+  mode[0] %= 4;
   stable = mode[0] != 0;
   stable_all = mode[0] == 2;
   check_every = mode[1];

@@ -50,7 +50,8 @@ endforeach()
 add_executable(test_squeeze_lammps test_squeeze_lammps.cpp)
 target_include_directories(test_squeeze_lammps PRIVATE ${SQUEEZE_LAMMPS_HEADERS} ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(test_squeeze_lammps PRIVATE ${SQUEEZE_LAMMPS_LIB} GTest::gtest GTest::gmock MPI::MPI_CXX)
-target_compile_definitions(test_squeeze_lammps PRIVATE SQUEEZE_POTENTIALS_DIR="${PROJECT_SOURCE_DIR}/potentials")
+target_compile_definitions(test_squeeze_lammps PRIVATE SQUEEZE_POTENTIALS_DIR="${PROJECT_SOURCE_DIR}/potentials"
+                                                       SQUEEZE_LAMMPS_VERSION=${SQUEEZE_LAMMPS_VERSION})
 add_test(NAME SqueezeLammps COMMAND test_squeeze_lammps WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(SqueezeLammps PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
 

@@ -15,6 +15,7 @@
 #include "input.h"
 #include "lammps.h"
 #include "pair.h"
+#include "pair_squeeze_powerlaw.h"
 
 #include "squeeze_core.h"
 
@@ -490,6 +491,31 @@ TEST(StableMode, RestartKeepsStablePairs)
     const double all = run_from(restart, "stable yes stable_pairs all");
     ASSERT_NE(stiff, all);    // premise: the two modes give different forces here
     EXPECT_EQ(run_from(restart, ""), which == "stiff" ? stiff : all) << which;
+    std::remove(restart.c_str());
+  }
+}
+
+// A restart keeps stable_serial (stored with the stable mode: files written before it read as
+// auto), beside stable_pairs all
+TEST(StableMode, RestartKeepsStableSerial)
+{
+  using Serial = LAMMPS_NS::PairSqueezePowerlaw::StableSerial;
+  const std::vector<std::pair<std::string, Serial>> cases = {
+      {"", Serial::AUTO}, {"stable_serial yes", Serial::YES}, {"stable_serial no", Serial::NO}};
+  for (const auto &c : cases) {
+    const std::string restart = "squeeze-stable-serial.restart";
+    {
+      Lammps l;
+      l.cmds(SPHERES);
+      l.cmds({"pair_style squeeze/powerlaw stable yes stable_pairs all " + c.first,
+              "pair_coeff * * 0.1 1.0 0.3", "write_restart " + restart});
+    }
+    Lammps l;
+    l.cmd("read_restart " + restart);
+    // (no dynamic_cast: as a plugin the class's type information is not in this executable)
+    ASSERT_EQ(std::string(l.lmp->force->pair_style), "squeeze/powerlaw");
+    const auto *pair = static_cast<LAMMPS_NS::PairSqueezePowerlaw *>(l.lmp->force->pair);
+    EXPECT_EQ(pair->stable_serial_mode(), c.second) << c.first;
     std::remove(restart.c_str());
   }
 }
