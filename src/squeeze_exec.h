@@ -85,7 +85,9 @@ struct SerialExec {
     for (int k = 0; k < n; k++) f(k, partial, true);
     return partial;
   }
-  static int fetch_add(int &a, int value)
+  // (host-device where Kokkos is in: the kk fix's in-order solve compiles its lambdas as
+  // KOKKOS_LAMBDA)
+  SQUEEZE_FUNCTION static int fetch_add(int &a, int value)
   {
     const int old = a;
     a += value;
