@@ -183,7 +183,9 @@ void PairSqueezePowerlaw::read_restart_settings(FILE *fp)
   MPI_Bcast(&tol, 1, MPI_DOUBLE, 0, world);
   const int serial = mode[0] / 4;
   if (serial < 0 || serial > 2)
-    error->all(FLERR, "pair_style squeeze/powerlaw: restart file holds stable mode {}, expected 0-11",
+    error->all(FLERR,
+               "pair_style squeeze/powerlaw: restart file holds stable mode {}, expected 0-2 plus "
+               "4 x stable_serial (0-2)",
                mode[0]);
   stable_serial = static_cast<StableSerial>(serial);
   mode[0] %= 4;

@@ -154,10 +154,8 @@ SQUEEZE_FUNCTION PairForceStage pair_force_stage(const PairParams &p, double r, 
     g = geometric_factor<P>(speed, p.vreg, p.n, geo.B, geo.s0, geo.inv_s0, p.form.power);
   }
   stage.scale = std::copysign(p.prefactor * g, geo.vn);
-  if (p.vreg_auto) {
-    stage.cap_speed = speed;
-    stage.inv_stop_rate = inv_stop_rate;
-  }
+  stage.cap_speed = speed;    // no cap where inv_stop_rate = 0 (inv_stop_rate_for: not vreg auto)
+  stage.inv_stop_rate = inv_stop_rate;
   if (KIND == FormKind::OCTAVE) {
     stage.cell = octave_cell(p.form, geo.c, stage.t);
     if (stage.cell) return stage;

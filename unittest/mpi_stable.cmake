@@ -2,9 +2,9 @@
 # at dt = 0.05 (most pairs coupled) and n = 1 at dt = 0.01 (1.4 tau_min: about 12% coupled, so the
 # solver's loops run over the coupled pairs' atoms, found across the ranks), and with -DKOKKOS=ON
 # also squeeze/powerlaw/kk (1 and 2 threads, full lists with newton off, 2 ranks; the solve in
-# order, stable_serial auto, and as kernels, no): final positions and velocities within 1e-9 of the CPU style on 1 rank (the solver
-# tolerance is 1e-13), and tau_min from compute pair the same in every run to 1e-7 (it was
-# summed over the ranks).
+# order, stable_serial auto, and as kernels, no): final positions and velocities within 1e-9 of
+# the CPU style on 1 rank (the solver tolerance is 1e-13), and tau_min from compute pair the same
+# in every run to 1e-7 (it was summed over the ranks).
 # cmake -DLMP=... -DMPIEXEC=... -DDECK=... -DWORK=... [-DKOKKOS=ON] -P mpi_stable.cmake
 # SPDX-License-Identifier: GPL-2.0-or-later
 file(MAKE_DIRECTORY ${WORK})
