@@ -164,59 +164,19 @@ struct FixComm {
 template <FormKind KIND, squeeze::PowKind P>
 void FixSqueezeStable::build_implicit_pairs(const int *owner_of)
 {
-  const double *const *const x = atom->x;
-  const double *const radius = atom->radius;
-  const int *const type = atom->type;
-  const double *const rmass = atom->rmass_flag ? atom->rmass : nullptr;
-  const double *const mass = atom->mass;
-  const int nlocal = atom->nlocal;
-  const int stride = pair->type_stride();
-  const bool newton = force->newton_pair != 0;
-  const double dt = update->dt;
   const NeighList *const list = pair->list;
   const int inum = list->inum;
   const int *const ilist = list->ilist;
-  const int *const numneigh = list->numneigh;
-  int *const *const firstneigh = list->firstneigh;
   std::size_t bound = 0;
-  for (int ii = 0; ii < inum; ii++) bound += numneigh[ilist[ii]];
+  for (int ii = 0; ii < inum; ii++) bound += list->numneigh[ilist[ii]];
   if (ipairs.size() < bound) ipairs.resize(bound + bound / 8);
   squeeze::ImplicitPair *const pairs = ipairs.data();
-  const squeeze::PairParams *const par = pair->type_params();
-  const double *const acc = accel.data();
-  const double *const vs = vstar.data();
+  const PairSqueezePowerlaw::HostAtoms atoms = pair->host_atoms();
+  const squeeze::ImplicitPairInputs in{
+      vstar.data(), accel.data(), owner_of, atom->nlocal, force->newton_pair != 0, update->dt};
   int k = 0;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int *const jlist = firstneigh[i];
-    const int jnum = numneigh[i];
-    const double xi[3] = {x[i][0], x[i][1], x[i][2]};
-    const double radi = radius[i];
-    const double mi = rmass ? rmass[i] : mass[type[i]];
-    const bool held_i = acc[4 * i + 3] != 0.0;
-    const squeeze::PairParams *const row = par + type[i] * stride;
-    for (int jj = 0; jj < jnum; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      double del[3], rsq = 0.0;
-      for (int d = 0; d < 3; d++) {
-        del[d] = xi[d] - x[j][d];
-        rsq += del[d] * del[d];
-      }
-      const squeeze::PairParams &p = row[type[j]];
-      const double reach = radi + radius[j] + p.gapcut;
-      if (rsq > reach * reach) continue;
-      // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
-      const double mj = rmass ? rmass[j] : mass[type[j]];
-      const double mu = squeeze::implicit_reduced_mass(mi, mj, held_i, acc[4 * j + 3] != 0.0);
-      squeeze::ImplicitPair &q = pairs[k++];
-      squeeze::implicit_pair<KIND, P>(q, p, del, std::sqrt(rsq), radi, radius[j], vs + 3 * i,
-                                      vs + 3 * j, mu, dt);
-      q.i = i;
-      q.j = (owner_of && j >= nlocal) ? owner_of[j] : j;
-      q.j_site = j;
-      q.to_j = (newton || j < nlocal) ? 1 : 0;
-    }
-  }
+  for (int ii = 0; ii < inum; ii++)
+    k += squeeze::atom_implicit_pairs<KIND, P>(atoms, ilist[ii], in, pairs + k);
   n_ipairs = k;
 }
 

@@ -260,6 +260,22 @@ double PairSqueezePowerlaw::mass_of(int i) const
   return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
 }
 
+PairSqueezePowerlaw::HostAtoms PairSqueezePowerlaw::host_atoms() const
+{
+  return HostAtoms{atom->x,
+                   atom->v,
+                   atom->radius,
+                   atom->rmass_flag ? atom->rmass : nullptr,
+                   atom->mass,
+                   shares.data(),
+                   static_cast<int>(shares.size()),
+                   atom->type,
+                   list->firstneigh,
+                   list->numneigh,
+                   params.data(),
+                   atom_ntypes + 1};
+}
+
 // The counts hold from one neighbour-list build to the next (ghost indices and the list are
 // fixed in between): counted again after a build
 bool PairSqueezePowerlaw::shares_stale() const
@@ -277,27 +293,16 @@ bool PairSqueezePowerlaw::shares_stale() const
 void PairSqueezePowerlaw::count_partners()
 {
   shares_build = neighbor->ncalls;
-  const double skin = neighbor->skin;
-  const double *const *const x = atom->x;
-  const double *const radius = atom->radius;
-  const int *const type = atom->type;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  const int stride = atom_ntypes + 1;
   const bool newton = force->newton_pair != 0;
   shares.assign(nall, 0.0);    // the counts z first
+  const HostAtoms atoms = host_atoms();
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
-    const int *const jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
-      if (!p.vreg_auto) continue;
-      double rsq = 0.0;
-      for (int d = 0; d < 3; d++) rsq += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
-      if (!squeeze::pair_is_capped_partner(p, rsq, radius[i], radius[j], skin)) continue;
+    squeeze::atom_capped_partners(atoms, i, neighbor->skin, [&](int j) {
       shares[i] += 1.0;
       if (newton || j < nlocal) shares[j] += 1.0;
-    }
+    });
   }
   if (newton) exchange(shares.data(), 1, false);
   exchange(shares.data(), 1, true);

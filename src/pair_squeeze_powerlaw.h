@@ -18,7 +18,7 @@ PairStyle(squeeze/powerlaw,PairSqueezePowerlaw);
 #include "squeeze_coeffs.h"
 #include "squeeze_dispatch.h"
 #include "squeeze_exchange.h"
-#include "squeeze_pair.h"
+#include "squeeze_partner_passes.h"
 
 #include <memory>
 #include <string>
@@ -65,6 +65,31 @@ class PairSqueezePowerlaw : public Pair {
     set.stiff_only = !stable_all;
     return set;
   }
+  // The atoms and this style's (half) neighbour list in host memory, as the per-atom passes of
+  // squeeze_partner_passes.h read them: the CPU style's and its stable fix's loops
+  struct HostAtoms {
+    const double *const *xs, *const *vs;
+    const double *radii, *rmass, *type_mass, *shares;
+    int nshares;
+    const int *types;
+    const int *const *firstneigh;
+    const int *numneighs;
+    const squeeze::PairParams *par;
+    int stride;
+    int numneigh(int i) const { return numneighs[i]; }
+    int neighbor(int i, int jj) const { return firstneigh[i][jj] & NEIGHMASK; }
+    double x(int i, int d) const { return xs[i][d]; }
+    double v(int i, int d) const { return vs[i][d]; }
+    double radius(int i) const { return radii[i]; }
+    double mass(int i) const { return rmass ? rmass[i] : type_mass[types[i]]; }
+    double share(int i) const { return i < nshares ? shares[i] : 1.0 / mass(i); }
+    const squeeze::PairParams &params(int i, int j) const
+    {
+      return par[types[i] * stride + types[j]];
+    }
+    bool listed_twice(int, int) const { return false; }
+  };
+  HostAtoms host_atoms() const;
   // stable_serial: whether the kk style's solve runs in order on one host thread (auto: with one
   // thread, or below STABLE_SERIAL_PAIRS pairs inside gapcut on every rank); the CPU style's
   // always does

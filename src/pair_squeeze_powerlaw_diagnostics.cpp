@@ -38,38 +38,14 @@ void PairSqueezePowerlaw::diagnose()
 
 template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
 {
-  const double *const *const x = atom->x;
-  const double *const *const v = atom->v;
-  const double *const radius = atom->radius;
-  const int *const type = atom->type;
-  const int stride = atom_ntypes + 1;
   // the law as this mode applies it: the stable mode has no vreg auto cap (see stable_step), and
   // for n < 1 its linear law below the speed of STOP_RATIO
   const bool capping = !implicit_now();
+  const HostAtoms atoms = host_atoms();
   double tau = INFINITY;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *const jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      double del[3], dvdx = 0.0, rsq = 0.0;
-      for (int d = 0; d < 3; d++) {
-        del[d] = x[i][d] - x[j][d];
-        rsq += del[d] * del[d];
-        dvdx += (v[i][d] - v[j][d]) * del[d];
-      }
-      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
-      const double reach = radius[i] + radius[j] + p.gapcut;
-      if (rsq > reach * reach) continue;
-      const double inv_stop = capping
-          ? squeeze::inv_stop_rate_for(p, inverse_mass_share(i), inverse_mass_share(j), update->dt)
-          : 0.0;
-      tau = std::fmin(tau,
-                      squeeze::pair_relaxation_time<KIND>(p, std::sqrt(rsq), radius[i], radius[j],
-                                                          dvdx, mass_of(i), mass_of(j), inv_stop,
-                                                          update->dt, capping));
-    }
-  }
+  for (int ii = 0; ii < list->inum; ii++)
+    tau = std::fmin(
+        tau, squeeze::atom_relaxation_time<KIND>(atoms, list->ilist[ii], capping, update->dt));
   double all = tau;
   MPI_Allreduce(&tau, &all, 1, MPI_DOUBLE, MPI_MIN, world);
   return all;
@@ -84,33 +60,13 @@ template <FormKind KIND> double PairSqueezePowerlaw::smallest_relaxation_time()
 template <FormKind KIND>
 void PairSqueezePowerlaw::count_outside_range(double &count, double &cmin, double &cmax)
 {
-  const double *const *const x = atom->x;
-  const double *const *const v = atom->v;
-  const double *const radius = atom->radius;
-  const int *const type = atom->type;
-  const int stride = atom_ntypes + 1;
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *const jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      double dvdx = 0.0, rsq = 0.0;
-      for (int d = 0; d < 3; d++) {
-        const double del = x[i][d] - x[j][d];
-        rsq += del * del;
-        dvdx += (v[i][d] - v[j][d]) * del;
-      }
-      const squeeze::PairParams &p = params[type[i] * stride + type[j]];
-      const double reach = radius[i] + radius[j] + p.gapcut;
-      if (rsq > reach * reach) continue;
-      const double c =
-          squeeze::pair_c_outside_range<KIND>(p, std::sqrt(rsq), radius[i], radius[j], dvdx);
-      if (c == 0.0) continue;
-      count += 1.0;
-      cmin = std::fmin(cmin, c);
-      cmax = std::fmax(cmax, c);
-    }
-  }
+  const HostAtoms atoms = host_atoms();
+  squeeze::OutsideTally tally = squeeze::OutsideTally::none();
+  for (int ii = 0; ii < list->inum; ii++)
+    squeeze::atom_outside_range<KIND>(atoms, list->ilist[ii], tally);
+  count = tally.count;
+  cmin = tally.cmin;
+  cmax = tally.cmax;
 }
 
 // Sums over ranks; one warning per run, at the first step that has such evaluations.

@@ -274,16 +274,6 @@ SQUEEZE_FUNCTION double pair_c_outside_range(const PairParams &p, double r, doub
   return geo.c;
 }
 
-// vreg auto: whether the pair is one of its atoms' capped partners until the next neighbour-list
-// build (within gapcut + skin now: no pair closes by more than the skin in between); the body of
-// the partner count
-SQUEEZE_FUNCTION bool pair_is_capped_partner(const PairParams &p, double rsq, double radi,
-                                             double radj, double skin)
-{
-  const double reach = radi + radj + p.gapcut + skin;
-  return p.vreg_auto && rsq <= reach * reach;
-}
-
 // Stable mode (squeeze_damper.h; squeeze_implicit.h solves with it): the pair's damper at its
 // frozen gap, F = A |V|^n above vreg. A is the force at unit approach speed of the plain power
 // law; geo gets the geometry. P must match p.n (or GENERAL).

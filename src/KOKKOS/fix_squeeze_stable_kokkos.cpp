@@ -225,47 +225,27 @@ template <class DeviceType> bool FixSqueezeStableKokkos<DeviceType>::solve_in_or
 }
 
 // The pairs inside gapcut, in list order: a count per list entry, its prefix sum, then the pairs
-// (squeeze::implicit_pair). A full list holds a pair of owned atoms twice; the solve takes it
-// from its lower index. images: a ghost j's unknowns are its owned atom's (d_image_owner).
+// (squeeze::atom_implicit_pairs, the CPU fix's body). A full list holds a pair of owned atoms
+// twice; the solve takes it from its lower index. images: a ghost j's unknowns are its owned
+// atom's (d_image_owner).
 template <class DeviceType>
 template <FormKind KIND, PowKind P>
 void FixSqueezeStableKokkos<DeviceType>::build_implicit_pairs_kk(const bool images)
 {
   auto *kp = kk_pair();
-  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(kp->list);
-  auto neighbors = k_list->d_neighbors;
-  auto ilist = k_list->d_ilist;
-  auto numneigh = k_list->d_numneigh;
+  const auto atoms = kp->device_atoms();
+  auto ilist = static_cast<NeighListKokkos<DeviceType> *>(kp->list)->d_ilist;
   const int inum = kp->list->inum;
-  auto x_ = kp->x;
-  auto radius_ = kp->radius;
-  auto m_ = kp->rmass;
-  auto type_ = kp->type;
-  auto params = kp->k_params.template view<DeviceType>();
-  auto vstar_ = d_vstar;
-  auto accel_ = d_accel;
-  const int nlocal_ = kp->nlocal;
-  const bool full = kp->neighflag == FULL;
-  const bool newton = force->newton_pair != 0;
-  const double dt = update->dt;
-  auto image_owner = d_image_owner;
+  const squeeze::ImplicitPairInputs in{
+      d_vstar.data(), d_accel.data(),          images ? d_image_owner.data() - kp->nlocal : nullptr,
+      kp->nlocal,     force->newton_pair != 0, update->dt};
   using Range = Kokkos::RangePolicy<DeviceType>;
 
   squeeze_kk::fit(d_pair_count, inum, "pair:squeeze:pair_count");
   auto count = d_pair_count;
   Kokkos::parallel_for(
       Range(0, inum), KOKKOS_LAMBDA(const int ii) {
-        const int i = ilist(ii);
-        int n = 0;
-        for (int jj = 0; jj < numneigh(i); jj++) {
-          const int j = neighbors(i, jj) & NEIGHMASK;
-          if (full && j < nlocal_ && j < i) continue;
-          double rsq = 0.0;
-          for (int d = 0; d < 3; d++) rsq += (x_(i, d) - x_(j, d)) * (x_(i, d) - x_(j, d));
-          const double reach = radius_(i) + radius_(j) + params(type_(i), type_(j)).gapcut;
-          if (rsq <= reach * reach) n++;
-        }
-        count(ii) = n;
+        count(ii) = squeeze::atom_implicit_pair_count(atoms, ilist(ii));
       });
   int total = 0;
   Kokkos::parallel_scan(
@@ -283,30 +263,7 @@ void FixSqueezeStableKokkos<DeviceType>::build_implicit_pairs_kk(const bool imag
   auto pairs = d_ipairs;
   Kokkos::parallel_for(
       Range(0, inum), KOKKOS_LAMBDA(const int ii) {
-        const int i = ilist(ii);
-        int k = count(ii);
-        for (int jj = 0; jj < numneigh(i); jj++) {
-          const int j = neighbors(i, jj) & NEIGHMASK;
-          if (full && j < nlocal_ && j < i) continue;
-          double del[3], rsq = 0.0;
-          for (int d = 0; d < 3; d++) {
-            del[d] = x_(i, d) - x_(j, d);
-            rsq += del[d] * del[d];
-          }
-          const squeeze::PairParams &p = params(type_(i), type_(j));
-          const double reach = radius_(i) + radius_(j) + p.gapcut;
-          if (rsq > reach * reach) continue;
-          // guard and Newton cap scale with the pair's reduced mass; a held atom has infinite mass
-          const double mu = squeeze::implicit_reduced_mass(m_(i), m_(j), accel_(4 * i + 3) != 0.0,
-                                                           accel_(4 * j + 3) != 0.0);
-          squeeze::ImplicitPair &q = pairs(k++);
-          squeeze::implicit_pair<KIND, P>(q, p, del, sqrt(rsq), radius_(i), radius_(j),
-                                          &vstar_(3 * i), &vstar_(3 * j), mu, dt);
-          q.i = i;
-          q.j = (images && j >= nlocal_) ? image_owner(j - nlocal_) : j;
-          q.j_site = j;
-          q.to_j = (newton || j < nlocal_) ? 1 : 0;
-        }
+        squeeze::atom_implicit_pairs<KIND, P>(atoms, ilist(ii), in, &pairs(count(ii)));
       });
 }
 

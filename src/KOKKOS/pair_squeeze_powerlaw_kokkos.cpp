@@ -248,49 +248,16 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
 #define SQUEEZE_KK_JOIN_ARGS(T, a, b) T &a, const T &b
 #endif
 
-// The diagnostics below (tau_min, paper-form range) scan every listed pair inside gapcut: one
-// base holds the views and the geometry of that scan. Functors, not lambdas: nvcc refuses
-// extended lambdas in protected member functions.
+// The diagnostics' reductions over the atoms (squeeze_partner_passes.h). Functors, not lambdas:
+// nvcc refuses extended lambdas in protected member functions.
 namespace {
-template <class DeviceType> struct SqueezePairScan {
+template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
   typedef DeviceType device_type;
-  typedef ArrayTypes<DeviceType> AT;
-  typename AT::t_neighbors_2d d_neighbors;
-  typename AT::t_int_1d_randomread d_ilist, d_numneigh;
-  typename AT::t_x_array_randomread x;
-  typename AT::t_v_array_randomread v;
-  typename AT::t_float_1d_randomread radius, rmass;
-  typename AT::t_int_1d_randomread type;
-  typename SqueezeParamsDual<DeviceType>::t_dev_const params;
-  Kokkos::View<const double *, DeviceType> shares;    // vreg auto: inverse mass shares z / m
-  double dt;
-
-  // pair (i, its jj-th neighbour) within gapcut: j, centre distance r, (v_i - v_j) . (x_i - x_j)
-  KOKKOS_INLINE_FUNCTION bool inside(const int i, const int jj, int &j, double &r,
-                                     double &dvdx) const
-  {
-    j = d_neighbors(i, jj) & NEIGHMASK;
-    double rsq = 0.0;
-    dvdx = 0.0;
-    for (int d = 0; d < 3; d++) {
-      const double del = x(i, d) - x(j, d);
-      rsq += del * del;
-      dvdx += (v(i, d) - v(j, d)) * del;
-    }
-    const double reach = radius[i] + radius[j] + params(type[i], type[j]).gapcut;
-    if (rsq > reach * reach) return false;
-    r = sqrt(rsq);
-    return true;
-  }
-};
-
-// tau = m_eff / (dF/dV) per pair: the CPU class's smallest_relaxation_time() with the same core
-// functions, run where the data lives
-template <class DeviceType, FormKind KIND>
-struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
   typedef double value_type;
-  int capping = 1;    // the law as the mode applies it: the stable mode has no vreg auto cap (and
-                      // its linear law below the speed of STOP_RATIO for n < 1)
+  SqueezeDeviceAtoms<DeviceType> atoms;
+  typename ArrayTypes<DeviceType>::t_int_1d_randomread d_ilist;
+  int capping;    // the law as the mode applies it: the stable mode has no vreg auto cap
+  double dt;
   KOKKOS_INLINE_FUNCTION void init(double &tau) const { tau = INFINITY; }
   KOKKOS_INLINE_FUNCTION void join(SQUEEZE_KK_JOIN_ARGS(double, tau, other)) const
   {
@@ -298,39 +265,17 @@ struct SqueezeRelaxationTime : SqueezePairScan<DeviceType> {
   }
   KOKKOS_INLINE_FUNCTION void operator()(const int ii, double &tau) const
   {
-    const int i = this->d_ilist[ii];
-    const auto &m = this->rmass;
-    for (int jj = 0; jj < this->d_numneigh[i]; jj++) {
-      int j;
-      double r, dvdx;
-      if (!this->inside(i, jj, j, r, dvdx)) continue;
-      const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
-      // (the shares exist only where a pair has vreg auto)
-      const auto &s = this->shares;
-      const double inv_stop =
-          capping && p.vreg_auto ? squeeze::inv_stop_rate_for(p, s[i], s[j], this->dt) : 0.0;
-      const double t = squeeze::pair_relaxation_time<KIND>(
-          p, r, this->radius[i], this->radius[j], dvdx, m[i], m[j], inv_stop, this->dt, capping);
-      if (t < tau) tau = t;
-    }
+    const double t = squeeze::atom_relaxation_time<KIND>(atoms, d_ilist[ii], capping, dt);
+    if (t < tau) tau = t;
   }
 };
 
-// count, smallest and largest c of the pair evaluations outside [c_lo, c_hi], in one reduction
-// (paid only by decks with a paper form)
-struct SqueezeOutsideTally {
-  double count, cmin, cmax;
-};
-
-template <class DeviceType, FormKind KIND>
-struct SqueezeOutsideRange : SqueezePairScan<DeviceType> {
-  typedef SqueezeOutsideTally value_type;
-  KOKKOS_INLINE_FUNCTION void init(value_type &t) const
-  {
-    t.count = 0.0;
-    t.cmin = INFINITY;
-    t.cmax = 0.0;
-  }
+template <class DeviceType, FormKind KIND> struct SqueezeOutsideRange {
+  typedef DeviceType device_type;
+  typedef squeeze::OutsideTally value_type;
+  SqueezeDeviceAtoms<DeviceType> atoms;
+  typename ArrayTypes<DeviceType>::t_int_1d_randomread d_ilist;
+  KOKKOS_INLINE_FUNCTION void init(value_type &t) const { t = squeeze::OutsideTally::none(); }
   KOKKOS_INLINE_FUNCTION void join(SQUEEZE_KK_JOIN_ARGS(value_type, t, other)) const
   {
     t.count += other.count;
@@ -339,40 +284,28 @@ struct SqueezeOutsideRange : SqueezePairScan<DeviceType> {
   }
   KOKKOS_INLINE_FUNCTION void operator()(const int ii, value_type &t) const
   {
-    const int i = this->d_ilist[ii];
-    for (int jj = 0; jj < this->d_numneigh[i]; jj++) {
-      int j;
-      double r, dvdx;
-      if (!this->inside(i, jj, j, r, dvdx)) continue;
-      const squeeze::PairParams &p = this->params(this->type[i], this->type[j]);
-      const double c =
-          squeeze::pair_c_outside_range<KIND>(p, r, this->radius[i], this->radius[j], dvdx);
-      if (c == 0.0) continue;
-      t.count += 1.0;
-      if (c < t.cmin) t.cmin = c;
-      if (c > t.cmax) t.cmax = c;
-    }
+    squeeze::atom_outside_range<KIND>(atoms, d_ilist[ii], t);
   }
 };
 }    // namespace
 
-// the views of this step into a scan functor
 template <class DeviceType>
-template <class Scan>
-void PairSqueezePowerlawKokkos<DeviceType>::fill_scan(Scan &scan)
+SqueezeDeviceAtoms<DeviceType> PairSqueezePowerlawKokkos<DeviceType>::device_atoms()
 {
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
-  scan.d_neighbors = k_list->d_neighbors;
-  scan.d_ilist = k_list->d_ilist;
-  scan.d_numneigh = k_list->d_numneigh;
-  scan.x = x;
-  scan.v = v;
-  scan.radius = radius;
-  scan.rmass = rmass;
-  scan.type = type;
-  scan.params = k_params.template view<DeviceType>();
-  scan.shares = d_shares;
-  scan.dt = update->dt;
+  SqueezeDeviceAtoms<DeviceType> atoms;
+  atoms.d_neighbors = k_list->d_neighbors;
+  atoms.d_numneigh = k_list->d_numneigh;
+  atoms.xs = x;
+  atoms.vs = v;
+  atoms.radii = radius;
+  atoms.rmass = rmass;
+  atoms.types = type;
+  atoms.par = k_params.template view<DeviceType>();
+  atoms.shares = d_shares;
+  atoms.nlocal = nlocal;
+  atoms.full = neighflag == FULL;
+  return atoms;
 }
 
 // minimum over the list and the ranks
@@ -380,9 +313,9 @@ template <class DeviceType>
 template <FormKind KIND>
 double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
 {
-  SqueezeRelaxationTime<DeviceType, KIND> kernel;
-  fill_scan(kernel);
-  kernel.capping = implicit_now() ? 0 : 1;
+  SqueezeRelaxationTime<DeviceType, KIND> kernel{
+      device_atoms(), static_cast<NeighListKokkos<DeviceType> *>(list)->d_ilist,
+      implicit_now() ? 0 : 1, update->dt};
   double tau = INFINITY;
   Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tau);
   double all = tau;
@@ -395,9 +328,9 @@ template <FormKind KIND>
 void PairSqueezePowerlawKokkos<DeviceType>::count_outside_range_kk(double &count, double &cmin,
                                                                    double &cmax)
 {
-  SqueezeOutsideRange<DeviceType, KIND> kernel;
-  fill_scan(kernel);
-  SqueezeOutsideTally tally{0.0, INFINITY, 0.0};
+  SqueezeOutsideRange<DeviceType, KIND> kernel{
+      device_atoms(), static_cast<NeighListKokkos<DeviceType> *>(list)->d_ilist};
+  squeeze::OutsideTally tally = squeeze::OutsideTally::none();
   Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tally);
   count = tally.count;
   cmin = tally.cmin;
@@ -497,14 +430,8 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
   const double skin = neighbor->skin;
   squeeze_kk::fit(d_shares, nall, "pair:squeeze:partners");
   Kokkos::deep_copy(d_shares, 0.0);
-  auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
-  auto neighbors = k_list->d_neighbors;
-  auto ilist = k_list->d_ilist;
-  auto numneigh = k_list->d_numneigh;
-  auto x_ = x;
-  auto radius_ = radius;
-  auto type_ = type;
-  auto params = k_params.template view<DeviceType>();
+  const auto atoms = device_atoms();
+  auto ilist = static_cast<NeighListKokkos<DeviceType> *>(list)->d_ilist;
   auto z = d_shares;
   const int nlocal_ = nlocal;
   const bool to_j = neighflag != FULL;
@@ -512,16 +439,10 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
   Kokkos::parallel_for(
       Kokkos::RangePolicy<DeviceType>(0, list->inum), KOKKOS_LAMBDA(const int ii) {
         const int i = ilist(ii);
-        for (int jj = 0; jj < numneigh(i); jj++) {
-          const int j = neighbors(i, jj) & NEIGHMASK;
-          const squeeze::PairParams &p = params(type_(i), type_(j));
-          if (!p.vreg_auto) continue;
-          double rsq = 0.0;
-          for (int d = 0; d < 3; d++) rsq += (x_(i, d) - x_(j, d)) * (x_(i, d) - x_(j, d));
-          if (!squeeze::pair_is_capped_partner(p, rsq, radius_(i), radius_(j), skin)) continue;
+        squeeze::atom_capped_partners(atoms, i, skin, [&](int j) {
           Kokkos::atomic_add(&z(i), 1.0);
           if (to_j && (newton || j < nlocal_)) Kokkos::atomic_add(&z(j), 1.0);
-        }
+        });
       });
   if (newton && to_j)
     squeeze_kk::exchange_device_array<DeviceType>(this, d_shares.data(), nall, 1, false);

@@ -33,6 +33,7 @@ PairStyle(squeeze/powerlaw/kk/host,PairSqueezePowerlawKokkos<LMPHostType>);
 
 #include "pair_squeeze_powerlaw.h"
 #include "squeeze_pair_loop.h"
+#include "squeeze_partner_passes.h"
 
 #include <Kokkos_ScatterView.hpp>
 
@@ -56,6 +57,45 @@ using SqueezeVirialScatter =
 
 template <class DeviceType>
 using SqueezeParamsDual = Kokkos::DualView<squeeze::PairParams **, Kokkos::LayoutRight, DeviceType>;
+
+/* ----------------------------------------------------------------------
+   The atoms and the neighbour list in DeviceType's memory, as the per-atom passes of
+   squeeze_partner_passes.h read them: the kk style's and its stable fix's kernels. A full list
+   holds a pair of owned atoms twice (listed_twice: the entry at the higher index).
+------------------------------------------------------------------------- */
+
+template <class DeviceType> struct SqueezeDeviceAtoms {
+  typedef ArrayTypes<DeviceType> AT;
+  typename AT::t_neighbors_2d d_neighbors;
+  typename AT::t_int_1d_randomread d_numneigh;
+  typename AT::t_x_array_randomread xs;
+  typename AT::t_v_array_randomread vs;
+  typename AT::t_float_1d_randomread radii, rmass;
+  typename AT::t_int_1d_randomread types;
+  typename SqueezeParamsDual<DeviceType>::t_dev_const par;
+  Kokkos::View<const double *, DeviceType> shares;    // vreg auto: inverse mass shares z / m
+  int nlocal;
+  int full;
+
+  KOKKOS_INLINE_FUNCTION int numneigh(int i) const { return d_numneigh[i]; }
+  KOKKOS_INLINE_FUNCTION int neighbor(int i, int jj) const
+  {
+    return d_neighbors(i, jj) & NEIGHMASK;
+  }
+  KOKKOS_INLINE_FUNCTION double x(int i, int d) const { return xs(i, d); }
+  KOKKOS_INLINE_FUNCTION double v(int i, int d) const { return vs(i, d); }
+  KOKKOS_INLINE_FUNCTION double radius(int i) const { return radii[i]; }
+  KOKKOS_INLINE_FUNCTION double mass(int i) const { return rmass[i]; }
+  KOKKOS_INLINE_FUNCTION double share(int i) const { return shares[i]; }
+  KOKKOS_INLINE_FUNCTION const squeeze::PairParams &params(int i, int j) const
+  {
+    return par(types[i], types[j]);
+  }
+  KOKKOS_INLINE_FUNCTION bool listed_twice(int i, int j) const
+  {
+    return full && j < nlocal && j < i;
+  }
+};
 
 /* ----------------------------------------------------------------------
    The pair loop. A plain struct of views (copied into the kernel), so that the pair class itself,
@@ -254,7 +294,8 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
   template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR>
   void launch(EV_FLOAT &ev);
   template <class Kernel> void fill_kernel(Kernel &kernel);
-  template <class Scan> void fill_scan(Scan &scan);    // the diagnostics' pair scans
+  // this step's views for the per-atom passes (take_atom_views() first)
+  SqueezeDeviceAtoms<DeviceType> device_atoms();
 
   friend void pair_virial_fdotr_compute<PairSqueezePowerlawKokkos>(PairSqueezePowerlawKokkos *);
 
