@@ -61,11 +61,6 @@ bool FixSqueezeStable::implicit_now() const
   return update->whichflag == 1;
 }
 
-double FixSqueezeStable::mass_of(int i) const
-{
-  return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
-}
-
 /* ----------------------------------------------------------------------
    ghost exchanges: the pack functions of GhostExchange
 ------------------------------------------------------------------------- */
@@ -155,114 +150,78 @@ struct FixComm {
 };
 }    // namespace
 
-// The solver's pairs from the neighbour list (squeeze::implicit_pair: frozen geometry, damper
-// law, v* approach speed, gap guard), written into an array that only grows (its length is the
-// list's, an upper bound), through local pointers: a store into a std::vector member would make
-// the compiler reload every member array of the loop after it. owner_of (one rank): the owned
-// atom of each ghost, indexed by the ghost's index; a pair's j is then that atom (its position
-// stays the ghost's, j_site), and the solve has no ghosts.
-template <FormKind KIND, squeeze::PowKind P>
-void FixSqueezeStable::build_implicit_pairs(const int *owner_of)
-{
-  const NeighList *const list = pair->list;
-  const int inum = list->inum;
-  const int *const ilist = list->ilist;
-  std::size_t bound = 0;
-  for (int ii = 0; ii < inum; ii++) bound += list->numneigh[ilist[ii]];
-  if (ipairs.size() < bound) ipairs.resize(bound + bound / 8);
-  squeeze::ImplicitPair *const pairs = ipairs.data();
-  const PairSqueezePowerlaw::HostAtoms atoms = pair->host_atoms();
-  const squeeze::ImplicitPairInputs in{
-      vstar.data(), accel.data(), owner_of, atom->nlocal, force->newton_pair != 0, update->dt};
-  int k = 0;
-  for (int ii = 0; ii < inum; ii++)
-    k += squeeze::atom_implicit_pairs<KIND, P>(atoms, ilist[ii], in, pairs + k);
-  n_ipairs = k;
-}
+// what the step's driver asks of the fix (squeeze_stable_step.h), in host memory
+struct FixSqueezeStable::HostSide {
+  FixSqueezeStable *fix;
+  const int *held_flags() const { return fix->held.data(); }
+  // one rank: every ghost is an image of an owned atom, whose unknowns its pairs then take, so
+  // that the solve exchanges nothing (its terms are those the images' exchanges would add)
+  const int *image_owners() const
+  {
+    const int *const images = fix->solve_images();
+    return images ? images - fix->atom->nlocal : nullptr;
+  }
+  void exchange(double *data, int width, bool forward) { fix->exchange(data, width, forward); }
+  template <class F> void with_form(const F &f) const
+  {
+    squeeze::with_form(fix->pair->form_kind(), fix->pair->power_kind(), f);
+  }
+  squeeze::ImplicitStats solve(squeeze::ImplicitPair *pairs, int npairs, int nall,
+                               const double *mdt, double *u, bool ghosts) const
+  {
+    FixComm fc{fix, fix->world, fix->force->newton_pair != 0, ghosts};
+    squeeze::ImplicitSolver<squeeze::SerialExec, FixComm> solver(pairs, npairs, fix->atom->nlocal,
+                                                                 nall, mdt, fc, fix->iwork);
+    return solver.solve(u, fix->pair->stable_settings());
+  }
+};
 
 // After every other force (and at set-up): the new velocities of the next drift solve one
 // backward-Euler step of all pairs' dampers together; the lubrication forces that produce them
 // through the integrator go into f and the pair virial.
 void FixSqueezeStable::stable_step(int vflag)
 {
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  const double dt = update->dt;
-  double **f = atom->f;
-  double **v = atom->v;
   find_held_atoms();
-  // accelerations from everything but lubrication (the pair's compute() added none) and held
-  // flags of the owned atoms, sent to the ghosts; an atom that nothing moves keeps its velocity
-  accel.resize(4 * static_cast<std::size_t>(nall));    // owned set here, ghosts by the exchange
-  for (int i = 0; i < nlocal; i++)
-    squeeze::held_acceleration(held[i], mass_of(i), f[i], &accel[4 * i]);
-  exchange(accel.data(), 4, true);
-  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
-  vstar.resize(n3);
-  for (int i = 0; i < nall; i++)
-    for (int d = 0; d < 3; d++) vstar[3 * i + d] = v[i][d] + dt * accel[4 * i + d];
-  // masses per degree of freedom (0: held), the guess v(n-1/2) - v*, the pairs
-  mdt.resize(3 * static_cast<std::size_t>(nlocal));
-  usol.resize(n3);    // owned set here, ghosts by the solver's first exchange
-  for (int i = 0; i < nlocal; i++) {
-    const double m = mass_of(i);
-    for (int d = 0; d < 3; d++)
-      squeeze::held_dof_start(held[i], d, m, dt, accel[4 * i + d], mdt[3 * i + d], usol[3 * i + d]);
-  }
-  // one rank: every ghost is an image of an owned atom, whose unknowns its pairs then take, so
-  // that the solve exchanges nothing (its terms are those the images' exchanges would add)
-  const int *const images = solve_images();
-  const int *const owner_of = images ? images - nlocal : nullptr;
-  squeeze::with_form(pair->form_kind(), pair->power_kind(), [&](auto form, auto pow) {
-    build_implicit_pairs<decltype(form)::value, decltype(pow)::value>(owner_of);
-  });
+  const VirialRequest vreq = virial_request(vflag);
+  const squeeze::StableStepRequest req{atom->nlocal,
+                                       atom->nlocal + atom->nghost,
+                                       pair->list->inum,
+                                       update->dt,
+                                       force->newton_pair != 0,
+                                       vreq.global,
+                                       vreq.atom || vreq.centroid};
+  HostSide side{this};
+  const squeeze::StableStepResult result =
+      squeeze::stable_step(squeeze::SerialExec(), pair->host_atoms(), side, arrays, req);
+  record_solve(result.stats);
+  add_virial(vreq, result.virial, arrays.vimpl.data());
+}
 
-  const bool solve_ghosts = owner_of == nullptr;
-  FixComm fc{this, world, force->newton_pair != 0, solve_ghosts};
-  squeeze::ImplicitSolver<squeeze::SerialExec, FixComm> solver(
-      ipairs.data(), n_ipairs, nlocal, solve_ghosts ? nall : nlocal, mdt.data(), fc, iwork);
-  const squeeze::ImplicitStats st = solver.solve(usol.data(), pair->stable_settings());
-  record_solve(st);
+FixSqueezeStable::VirialRequest FixSqueezeStable::virial_request(int vflag) const
+{
+  const Pair *const top = force->pair;
+  VirialRequest req;
+  req.global = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
+  req.atom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
+  req.centroid = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
+  return req;
+}
 
-  // the implicit pair forces into f (held components keep what their fix set) and the virial
-  fimpl.assign(n3, 0.0);
-  Pair *top = force->pair;
-  // the integrator's virial request of this step (the pair's own fdotr flag is cleared once
-  // compute() has taken f . r, before these forces existed); per atom: vatom, and cvatom for
-  // centroid stress where the top-level pair style keeps one
-  const bool vglobal = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
-  const bool vatom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
-  const bool cvatom = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
-  for (int k = 0; k < n_ipairs; k++) {
-    const squeeze::ImplicitPair &q = ipairs[k];
-    double fk[3];
-    for (int d = 0; d < 3; d++) {
-      fk[d] = q.force * q.e[d];
-      fimpl[3 * q.i + d] += fk[d];
-      if (q.to_j) fimpl[3 * q.j + d] -= fk[d];
-    }
-    if (vglobal || vatom || cvatom) {
-      double del[3], w6[6];
-      for (int d = 0; d < 3; d++) del[d] = atom->x[q.i][d] - atom->x[q.j_site][d];
-      squeeze::implicit_pair_virial(q, del, w6);
-      if (vglobal)
-        for (int c = 0; c < 6; c++) top->virial[c] += q.weight() * w6[c];
-      if (vatom)
-        for (int c = 0; c < 6; c++) {
-          top->vatom[q.i][c] += 0.5 * w6[c];
-          if (q.to_j) top->vatom[q.j][c] += 0.5 * w6[c];
-        }
-      if (cvatom)
-        for (int c = 0; c < 9; c++) {
-          const double w = 0.5 * w6[c < 6 ? c : c - 3];    // central force: symmetric tensor
-          top->cvatom[q.i][c] += w;
-          if (q.to_j) top->cvatom[q.j][c] += w;
-        }
-    }
+void FixSqueezeStable::add_virial(const VirialRequest &req, const squeeze::Sums<6> &vir,
+                                  const double *vimpl)
+{
+  Pair *const top = force->pair;
+  if (req.global)
+    for (int c = 0; c < 6; c++) top->virial[c] += vir.v[c];
+  if (!req.atom && !req.centroid) return;
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) {
+    const double *const w6 = vimpl + 6 * static_cast<std::size_t>(i);
+    if (req.atom)
+      for (int c = 0; c < 6; c++) top->vatom[i][c] += w6[c];
+    if (req.centroid)    // central force: symmetric tensor
+      for (int c = 0; c < 9; c++) top->cvatom[i][c] += w6[c < 6 ? c : c - 3];
   }
-  if (force->newton_pair && solve_ghosts) exchange(fimpl.data(), 3, false);
-  for (int i = 0; i < nlocal; i++)
-    for (int d = 0; d < 3; d++)
-      if (squeeze::held_takes_force(held[i], d)) f[i][d] += fimpl[3 * i + d];
 }
 
 /* ----------------------------------------------------------------------

@@ -25,7 +25,7 @@ FixStyle(SQUEEZE_STABLE,FixSqueezeStable);
 #include "comm.h"
 #include "fix.h"
 #include "squeeze_exchange.h"
-#include "squeeze_implicit.h"
+#include "squeeze_stable_step.h"
 
 #include <utility>
 #include <vector>
@@ -71,7 +71,6 @@ class FixSqueezeStable : public Fix {
   // one coupled implicit step of all pairs (dynamics only; minimisation takes plain forces)
   virtual void stable_step(int vflag);
   bool implicit_now() const;
-  double mass_of(int i) const;
 
   // held atoms (infinite mass in the solve), per owned atom: bits 0-2 force components set by a
   // fix, bit 3 not moved; the fixes that hold them, found at init
@@ -80,6 +79,17 @@ class FixSqueezeStable : public Fix {
   std::vector<std::pair<int, int>> set_groups;    // (groupbit, components set)
   void find_holding_fixes();
   void find_held_atoms();
+
+  // the virial of the integrator's request of this step (the pair's own fdotr flag is cleared
+  // once compute() has taken f . r, before the stable step's forces existed): global, and per
+  // atom (vatom, and cvatom for centroid stress where the top-level pair style keeps one)
+  struct VirialRequest {
+    bool global, atom, centroid;
+  };
+  VirialRequest virial_request(int vflag) const;
+  // the step's pair virial into the top-level pair style's: vimpl (6 per atom, host memory)
+  // where per-atom virial is asked for
+  void add_virial(const VirialRequest &req, const squeeze::Sums<6> &vir, const double *vimpl);
 
   // statistics of the solves since the last report, and the warning of one that did not converge
   void record_solve(const squeeze::ImplicitStats &st);
@@ -90,13 +100,9 @@ class FixSqueezeStable : public Fix {
 
  private:
   squeeze_exchange::GhostExchange ghosts;
-  std::vector<double> accel;    // per atom x 4: non-lubrication acceleration, held flag
-  std::vector<double> vstar, mdt, usol, fimpl;    // per atom x 3 (mdt: owned)
-  std::vector<squeeze::ImplicitPair> ipairs;      // [0, n_ipairs): this step's pairs
-  int n_ipairs = 0;
+  squeeze::StableStepArrays<squeeze::SerialExec> arrays;
   squeeze::ImplicitWorkspace<squeeze::SerialExec> iwork;
-  template <squeeze::FormKind KIND, squeeze::PowKind P>
-  void build_implicit_pairs(const int *owner_of);
+  struct HostSide;    // the driver's view of this fix (squeeze_stable_step.h)
 };
 
 }    // namespace LAMMPS_NS

@@ -262,18 +262,11 @@ double PairSqueezePowerlaw::mass_of(int i) const
 
 PairSqueezePowerlaw::HostAtoms PairSqueezePowerlaw::host_atoms() const
 {
-  return HostAtoms{atom->x,
-                   atom->v,
-                   atom->radius,
-                   atom->rmass_flag ? atom->rmass : nullptr,
-                   atom->mass,
-                   shares.data(),
-                   static_cast<int>(shares.size()),
-                   atom->type,
-                   list->firstneigh,
-                   list->numneigh,
-                   params.data(),
-                   atom_ntypes + 1};
+  return HostAtoms{atom->x,       atom->v,          atom->f,
+                   list->ilist,   atom->radius,     atom->rmass_flag ? atom->rmass : nullptr,
+                   atom->mass,    shares.data(),    static_cast<int>(shares.size()),
+                   atom->type,    list->firstneigh, list->numneigh,
+                   params.data(), atom_ntypes + 1};
 }
 
 // The counts hold from one neighbour-list build to the next (ghost indices and the list are

@@ -69,6 +69,8 @@ class PairSqueezePowerlaw : public Pair {
   // squeeze_partner_passes.h read them: the CPU style's and its stable fix's loops
   struct HostAtoms {
     const double *const *xs, *const *vs;
+    double *const *fs;
+    const int *ilists;
     const double *radii, *rmass, *type_mass, *shares;
     int nshares;
     const int *types;
@@ -80,6 +82,8 @@ class PairSqueezePowerlaw : public Pair {
     int neighbor(int i, int jj) const { return firstneigh[i][jj] & NEIGHMASK; }
     double x(int i, int d) const { return xs[i][d]; }
     double v(int i, int d) const { return vs[i][d]; }
+    double &f(int i, int d) const { return fs[i][d]; }
+    int atom(int ii) const { return ilists[ii]; }    // the list's ii-th atom
     double radius(int i) const { return radii[i]; }
     double mass(int i) const { return rmass ? rmass[i] : type_mass[types[i]]; }
     double share(int i) const { return i < nshares ? shares[i] : 1.0 / mass(i); }

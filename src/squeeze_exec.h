@@ -54,9 +54,9 @@ template <int K> struct Sums {
 struct SerialExec {
   using Vec = std::vector<double>;
   using IVec = std::vector<int>;
+  template <class T> using Array = std::vector<T>;
   static constexpr bool in_order = true;
-  static double *data(Vec &v) { return v.data(); }
-  static int *data(IVec &v) { return v.data(); }
+  template <class T> static T *data(std::vector<T> &v) { return v.data(); }
   static void assign(Vec &v, std::size_t n, double value) { v.assign(n, value); }
   static void assign(IVec &v, std::size_t n, int value) { v.assign(n, value); }
   // at least n entries, their values left as they are (a pass writes every one of them)
@@ -93,6 +93,8 @@ struct SerialExec {
     a += value;
     return old;
   }
+  // a term into another index's entry (in order: no atomic)
+  SQUEEZE_FUNCTION static void add(double &a, double value) { a += value; }
 };
 
 #if defined(KOKKOS_LAMBDA)

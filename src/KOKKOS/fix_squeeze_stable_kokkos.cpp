@@ -121,21 +121,51 @@ template <> struct InOrderSolve<true> {
 };
 }    // namespace
 
+// what the step's driver asks of the fix (squeeze_stable_step.h), in DeviceType's memory
+template <class DeviceType> struct FixSqueezeStableKokkos<DeviceType>::DeviceSide {
+  FixSqueezeStableKokkos *fix;
+  const int *held_flags() const { return fix->d_held.data(); }
+  const int *image_owners() const
+  {
+    return fix->copy_solve_images() ? fix->d_image_owner.data() - fix->atom->nlocal : nullptr;
+  }
+  void exchange(double *data, int width, bool forward) const
+  {
+    fix->exchange_device(data, width, forward);
+  }
+  template <class F> void with_form(const F &f) const
+  {
+    // (form exact: refused by the pair style's init_style())
+    squeeze::with_form<false>(fix->pair->form_kind(), fix->pair->power_kind(), f);
+  }
+  squeeze::ImplicitStats solve(squeeze::ImplicitPair *pairs, int npairs, int nall,
+                               const double *mdt, double *u, bool ghosts) const
+  {
+    const int nlocal = fix->atom->nlocal;
+    const bool in_order = fix->solve_in_order(npairs);
+    SqueezeKokkosComm<DeviceType> kc{fix, fix->world, fix->force->newton_pair != 0, ghosts,
+                                     in_order};
+    const squeeze::ImplicitSettings set = fix->pair->stable_settings();
+    if (in_order)
+      return InOrderSolve<host_memory<DeviceType>>::run(kc, pairs, npairs, nlocal, nall, mdt, u,
+                                                        fix->h_iwork, set);
+    squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(pairs, npairs, nlocal, nall,
+                                                                        mdt, kc, fix->d_iwork);
+    return solver.solve(u, set);
+  }
+};
+
 template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::stable_step(int vflag)
 {
   auto *kp = kk_pair();
   atomKK->sync(execution_space, X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | RMASS_MASK);
   atomKK->sync(Host, MASK_MASK);
   kp->take_atom_views();
-  const int nlocal = kp->nlocal, nall = kp->nall;
-  auto f = kp->f;
-  auto v = kp->v;
-  auto rmass = kp->rmass;
-  const double dt = update->dt;
-  using Range = Kokkos::RangePolicy<DeviceType>;
+  kp->k_params.template sync<DeviceType>();
 
   // held atoms (host: fix groups and masks) to the device
   find_held_atoms();
+  const int nlocal = atom->nlocal;
   squeeze_kk::fit(d_held, nlocal, "pair:squeeze:held");
   {
     auto mirror = Kokkos::create_mirror_view(d_held);
@@ -143,67 +173,23 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::stable_step
     Kokkos::deep_copy(d_held, mirror);
   }
 
-  // accelerations from everything but lubrication and held flags of the owned atoms, sent to the
-  // ghosts; an atom that nothing moves keeps its velocity
-  squeeze_kk::fit(d_accel, 4 * static_cast<std::size_t>(nall), "pair:squeeze:accel");
-  squeeze_kk::fit(d_vstar, 3 * static_cast<std::size_t>(nall), "pair:squeeze:vstar");
-  squeeze_kk::fit(d_usol, 3 * static_cast<std::size_t>(nall), "pair:squeeze:usol");
-  squeeze_kk::fit(d_mdt, 3 * static_cast<std::size_t>(nlocal), "pair:squeeze:mdt");
-  Kokkos::deep_copy(d_accel, 0.0);
-  Kokkos::deep_copy(d_usol, 0.0);
-  {
-    auto accel_ = d_accel;
-    auto held_ = d_held;
-    auto f_ = f;
-    auto m_ = rmass;
-    Kokkos::parallel_for(
-        Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
-          const double fi[3] = {f_(i, 0), f_(i, 1), f_(i, 2)};
-          squeeze::held_acceleration(held_(i), m_(i), fi, &accel_(4 * i));
-        });
-  }
-  exchange_device(d_accel.data(), 4, true);
-  {
-    // v*, masses per degree of freedom (0: held), the guess v(n-1/2) - v*
-    auto accel_ = d_accel;
-    auto vstar_ = d_vstar;
-    auto mdt_ = d_mdt;
-    auto usol_ = d_usol;
-    auto held_ = d_held;
-    auto v_ = v;
-    auto m_ = rmass;
-    Kokkos::parallel_for(
-        Range(0, nall), KOKKOS_LAMBDA(const int i) {
-          for (int d = 0; d < 3; d++) vstar_(3 * i + d) = v_(i, d) + dt * accel_(4 * i + d);
-        });
-    Kokkos::parallel_for(
-        Range(0, nlocal), KOKKOS_LAMBDA(const int i) {
-          for (int d = 0; d < 3; d++)
-            squeeze::held_dof_start(held_(i), d, m_(i), dt, accel_(4 * i + d), mdt_(3 * i + d),
-                                    usol_(3 * i + d));
-        });
-  }
-  kp->k_params.template sync<DeviceType>();
-  // one rank: the pairs take the owned atoms of their ghosts, and the solve has no ghosts
-  const bool images = copy_solve_images();
-  // (form exact: refused by the pair style's init_style())
-  squeeze::with_form<false>(kp->form_kind(), kp->power_kind(), [&](auto form, auto pow) {
-    build_implicit_pairs_kk<decltype(form)::value, decltype(pow)::value>(images);
-  });
+  const VirialRequest vreq = virial_request(vflag);
+  const squeeze::StableStepRequest req{
+      nlocal,      nlocal + atom->nghost,     kp->list->inum, update->dt, force->newton_pair != 0,
+      vreq.global, vreq.atom || vreq.centroid};
+  DeviceSide side{this};
+  const squeeze::StableStepResult result =
+      squeeze::stable_step(Exec(), kp->device_atoms(), side, d_arrays, req);
+  atomKK->modified(execution_space, F_MASK);
+  record_solve(result.stats);
 
-  const int solve_nall = images ? nlocal : nall;
-  const bool in_order = solve_in_order(n_ipairs);
-  SqueezeKokkosComm<DeviceType> kc{this, world, force->newton_pair != 0, !images, in_order};
-  if (in_order) {
-    record_solve(InOrderSolve<host_memory<DeviceType>>::run(kc, d_ipairs.data(), n_ipairs, nlocal,
-                                                            solve_nall, d_mdt.data(), d_usol.data(),
-                                                            h_iwork, pair->stable_settings()));
-  } else {
-    squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(
-        d_ipairs.data(), n_ipairs, nlocal, solve_nall, d_mdt.data(), kc, d_iwork);
-    record_solve(solver.solve(d_usol.data(), pair->stable_settings()));
-  }
-  implicit_forces_kk(vflag, images);
+  // the per-atom virial to the host arrays that compute stress/atom reads (the kk compute()
+  // synced its own to them)
+  const bool per_atom = vreq.atom || vreq.centroid;
+  auto host_vimpl = Kokkos::create_mirror_view(d_arrays.vimpl.view);
+  if (per_atom) Kokkos::deep_copy(host_vimpl, d_arrays.vimpl.view);
+  add_virial(vreq, result.virial, per_atom ? host_vimpl.data() : nullptr);
+  if (per_atom && force->pair == kp && vreq.atom) kp->k_vatom.template modify<LMPHostType>();
 }
 
 // stable_serial: in host memory (OpenMP, Serial) the solve can run as the CPU style's, on the same
@@ -222,117 +208,6 @@ template <class DeviceType> bool FixSqueezeStableKokkos<DeviceType>::solve_in_or
   int most = npairs;
   if (comm->nprocs > 1) MPI_Allreduce(&npairs, &most, 1, MPI_INT, MPI_MAX, world);
   return most < PairSqueezePowerlaw::STABLE_SERIAL_PAIRS;
-}
-
-// The pairs inside gapcut, in list order: a count per list entry, its prefix sum, then the pairs
-// (squeeze::atom_implicit_pairs, the CPU fix's body). A full list holds a pair of owned atoms
-// twice; the solve takes it from its lower index. images: a ghost j's unknowns are its owned
-// atom's (d_image_owner).
-template <class DeviceType>
-template <FormKind KIND, PowKind P>
-void FixSqueezeStableKokkos<DeviceType>::build_implicit_pairs_kk(const bool images)
-{
-  auto *kp = kk_pair();
-  const auto atoms = kp->device_atoms();
-  auto ilist = static_cast<NeighListKokkos<DeviceType> *>(kp->list)->d_ilist;
-  const int inum = kp->list->inum;
-  const squeeze::ImplicitPairInputs in{
-      d_vstar.data(), d_accel.data(),          images ? d_image_owner.data() - kp->nlocal : nullptr,
-      kp->nlocal,     force->newton_pair != 0, update->dt};
-  using Range = Kokkos::RangePolicy<DeviceType>;
-
-  squeeze_kk::fit(d_pair_count, inum, "pair:squeeze:pair_count");
-  auto count = d_pair_count;
-  Kokkos::parallel_for(
-      Range(0, inum), KOKKOS_LAMBDA(const int ii) {
-        count(ii) = squeeze::atom_implicit_pair_count(atoms, ilist(ii));
-      });
-  int total = 0;
-  Kokkos::parallel_scan(
-      Range(0, inum),
-      KOKKOS_LAMBDA(const int ii, int &offset, const bool final) {
-        const int c = count(ii);
-        if (final) count(ii) = offset;
-        offset += c;
-      },
-      total);
-  n_ipairs = total;
-  if (d_ipairs.extent(0) < static_cast<std::size_t>(total))
-    d_ipairs = Kokkos::View<squeeze::ImplicitPair *, DeviceType>("pair:squeeze:ipairs",
-                                                                 total + total / 8 + 16);
-  auto pairs = d_ipairs;
-  Kokkos::parallel_for(
-      Range(0, inum), KOKKOS_LAMBDA(const int ii) {
-        squeeze::atom_implicit_pairs<KIND, P>(atoms, ilist(ii), in, &pairs(count(ii)));
-      });
-}
-
-// The implicit pair forces into f (held components keep what their fix set) and the virial of
-// the integrator's request (global and per atom), as the CPU class's stable_step() adds them
-template <class DeviceType>
-void FixSqueezeStableKokkos<DeviceType>::implicit_forces_kk(int vflag, bool images)
-{
-  auto *kp = kk_pair();
-  const int nlocal = kp->nlocal, nall = kp->nall;
-  Pair *top = force->pair;
-  const bool vglobal = vflag & (VIRIAL_PAIR | VIRIAL_FDOTR);
-  const bool vatom = (vflag & (VIRIAL_ATOM | VIRIAL_CENTROID)) && top->vatom;
-  const bool cvatom = (vflag & VIRIAL_CENTROID) && top->cvflag_atom && top->cvatom;
-  const bool per_atom = vatom || cvatom;
-  squeeze_kk::fit(d_fimpl, 3 * static_cast<std::size_t>(nall), "pair:squeeze:fimpl");
-  Kokkos::deep_copy(d_fimpl, 0.0);
-  if (per_atom) {
-    squeeze_kk::fit(d_vimpl, 6 * static_cast<std::size_t>(nall), "pair:squeeze:vimpl");
-    Kokkos::deep_copy(d_vimpl, 0.0);
-  }
-  auto fimpl = d_fimpl;
-  auto vimpl = d_vimpl;
-  auto pairs = d_ipairs;
-  auto x_ = kp->x;
-  squeeze::Sums<6> vir;
-  Kokkos::parallel_reduce(
-      Kokkos::RangePolicy<DeviceType>(0, n_ipairs),
-      KOKKOS_LAMBDA(const int k, squeeze::Sums<6> &acc) {
-        const squeeze::ImplicitPair &q = pairs(k);
-        for (int d = 0; d < 3; d++) {
-          const double fc = q.force * q.e[d];
-          Kokkos::atomic_add(&fimpl(3 * q.i + d), fc);
-          if (q.to_j) Kokkos::atomic_add(&fimpl(3 * q.j + d), -fc);
-        }
-        double del[3], w6[6];
-        for (int d = 0; d < 3; d++) del[d] = x_(q.i, d) - x_(q.j_site, d);
-        squeeze::implicit_pair_virial(q, del, w6);
-        for (int c = 0; c < 6; c++) acc.v[c] += q.weight() * w6[c];
-        if (per_atom)
-          for (int c = 0; c < 6; c++) {
-            Kokkos::atomic_add(&vimpl(6 * q.i + c), 0.5 * w6[c]);
-            if (q.to_j) Kokkos::atomic_add(&vimpl(6 * q.j + c), 0.5 * w6[c]);
-          }
-      },
-      vir);
-  if (force->newton_pair && !images) exchange_device(d_fimpl.data(), 3, false);
-  auto f_ = kp->f;
-  auto held_ = d_held;
-  Kokkos::parallel_for(
-      Kokkos::RangePolicy<DeviceType>(0, nlocal), KOKKOS_LAMBDA(const int i) {
-        for (int d = 0; d < 3; d++)
-          if (squeeze::held_takes_force(held_(i), d)) f_(i, d) += fimpl(3 * i + d);
-      });
-  atomKK->modified(execution_space, F_MASK);
-  if (vglobal)
-    for (int c = 0; c < 6; c++) top->virial[c] += vir.v[c];
-  if (per_atom) {
-    // the host arrays compute stress/atom reads (the kk compute() synced its own to them)
-    auto h = Kokkos::create_mirror_view(d_vimpl);
-    Kokkos::deep_copy(h, d_vimpl);
-    for (int i = 0; i < nall; i++) {
-      if (vatom)
-        for (int c = 0; c < 6; c++) top->vatom[i][c] += h(6 * i + c);
-      if (cvatom)
-        for (int c = 0; c < 9; c++) top->cvatom[i][c] += h(6 * i + (c < 6 ? c : c - 3));
-    }
-    if (top == kp && vatom) kp->k_vatom.template modify<LMPHostType>();
-  }
 }
 
 namespace LAMMPS_NS {

@@ -1,8 +1,8 @@
 /* -*- c++ -*- ----------------------------------------------------------
    squeeze-powerlaw: the stable mode of pair_style squeeze/powerlaw/kk: FixSqueezeStable's step
-   with its per-atom arrays in DeviceType's memory, the pairs built by a kernel
-   (squeeze::implicit_pair, as the CPU fix builds them) and the solver's loops as kernels
-   (squeeze::KokkosExec). The Kokkos pair style creates it.
+   (squeeze_stable_step.h) with its per-atom arrays in DeviceType's memory and its passes as
+   kernels (squeeze::KokkosExec); the solve as kernels too, or in order where the memory is the
+   host's (stable_serial). The Kokkos pair style creates it.
    SPDX-License-Identifier: GPL-2.0-or-later
 ------------------------------------------------------------------------- */
 
@@ -35,22 +35,18 @@ template <class DeviceType> class FixSqueezeStableKokkos : public FixSqueezeStab
   // a per-atom array in DeviceType's memory through the fix's (host) ghost exchange
   void exchange_device(double *data, int width, bool forward);
 
-  // public: CUDA's device lambdas may not sit in protected member functions
   void stable_step(int vflag) override;
-  template <squeeze::FormKind KIND, squeeze::PowKind P> void build_implicit_pairs_kk(bool images);
-  void implicit_forces_kk(int vflag, bool images);
 
  private:
   PairSqueezePowerlawKokkos<DeviceType> *kk_pair() const;
   using Exec = squeeze::KokkosExec<DeviceType>;
-  Kokkos::View<double *, DeviceType> d_accel, d_vstar, d_mdt, d_usol, d_fimpl, d_vimpl;
-  Kokkos::View<int *, DeviceType> d_held, d_pair_count;
+  struct DeviceSide;    // the driver's view of this fix (squeeze_stable_step.h)
+  squeeze::StableStepArrays<Exec> d_arrays;
+  Kokkos::View<int *, DeviceType> d_held;
   Kokkos::View<int *, DeviceType> d_image_owner;    // solve_images() in DeviceType's memory
   bigint image_owner_build = -1;                    // neighbor->ncalls when it was copied
   bool copy_solve_images();
   bool solve_in_order(int npairs);    // stable_serial
-  Kokkos::View<squeeze::ImplicitPair *, DeviceType> d_ipairs;
-  int n_ipairs = 0;
   squeeze::ImplicitWorkspace<Exec> d_iwork;
   squeeze::ImplicitWorkspace<squeeze::SerialExec> h_iwork;    // one host thread: in order
 };

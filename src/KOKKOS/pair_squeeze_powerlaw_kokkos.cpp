@@ -255,7 +255,6 @@ template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
   typedef DeviceType device_type;
   typedef double value_type;
   SqueezeDeviceAtoms<DeviceType> atoms;
-  typename ArrayTypes<DeviceType>::t_int_1d_randomread d_ilist;
   int capping;    // the law as the mode applies it: the stable mode has no vreg auto cap
   double dt;
   KOKKOS_INLINE_FUNCTION void init(double &tau) const { tau = INFINITY; }
@@ -265,7 +264,7 @@ template <class DeviceType, FormKind KIND> struct SqueezeRelaxationTime {
   }
   KOKKOS_INLINE_FUNCTION void operator()(const int ii, double &tau) const
   {
-    const double t = squeeze::atom_relaxation_time<KIND>(atoms, d_ilist[ii], capping, dt);
+    const double t = squeeze::atom_relaxation_time<KIND>(atoms, atoms.atom(ii), capping, dt);
     if (t < tau) tau = t;
   }
 };
@@ -274,7 +273,6 @@ template <class DeviceType, FormKind KIND> struct SqueezeOutsideRange {
   typedef DeviceType device_type;
   typedef squeeze::OutsideTally value_type;
   SqueezeDeviceAtoms<DeviceType> atoms;
-  typename ArrayTypes<DeviceType>::t_int_1d_randomread d_ilist;
   KOKKOS_INLINE_FUNCTION void init(value_type &t) const { t = squeeze::OutsideTally::none(); }
   KOKKOS_INLINE_FUNCTION void join(SQUEEZE_KK_JOIN_ARGS(value_type, t, other)) const
   {
@@ -284,7 +282,7 @@ template <class DeviceType, FormKind KIND> struct SqueezeOutsideRange {
   }
   KOKKOS_INLINE_FUNCTION void operator()(const int ii, value_type &t) const
   {
-    squeeze::atom_outside_range<KIND>(atoms, d_ilist[ii], t);
+    squeeze::atom_outside_range<KIND>(atoms, atoms.atom(ii), t);
   }
 };
 }    // namespace
@@ -295,9 +293,11 @@ SqueezeDeviceAtoms<DeviceType> PairSqueezePowerlawKokkos<DeviceType>::device_ato
   auto *k_list = static_cast<NeighListKokkos<DeviceType> *>(list);
   SqueezeDeviceAtoms<DeviceType> atoms;
   atoms.d_neighbors = k_list->d_neighbors;
+  atoms.d_ilist = k_list->d_ilist;
   atoms.d_numneigh = k_list->d_numneigh;
   atoms.xs = x;
   atoms.vs = v;
+  atoms.fs = f;
   atoms.radii = radius;
   atoms.rmass = rmass;
   atoms.types = type;
@@ -313,9 +313,8 @@ template <class DeviceType>
 template <FormKind KIND>
 double PairSqueezePowerlawKokkos<DeviceType>::smallest_relaxation_time_kk()
 {
-  SqueezeRelaxationTime<DeviceType, KIND> kernel{
-      device_atoms(), static_cast<NeighListKokkos<DeviceType> *>(list)->d_ilist,
-      implicit_now() ? 0 : 1, update->dt};
+  SqueezeRelaxationTime<DeviceType, KIND> kernel{device_atoms(), implicit_now() ? 0 : 1,
+                                                 update->dt};
   double tau = INFINITY;
   Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tau);
   double all = tau;
@@ -328,8 +327,7 @@ template <FormKind KIND>
 void PairSqueezePowerlawKokkos<DeviceType>::count_outside_range_kk(double &count, double &cmin,
                                                                    double &cmax)
 {
-  SqueezeOutsideRange<DeviceType, KIND> kernel{
-      device_atoms(), static_cast<NeighListKokkos<DeviceType> *>(list)->d_ilist};
+  SqueezeOutsideRange<DeviceType, KIND> kernel{device_atoms()};
   squeeze::OutsideTally tally = squeeze::OutsideTally::none();
   Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, list->inum), kernel, tally);
   count = tally.count;
@@ -431,14 +429,13 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
   squeeze_kk::fit(d_shares, nall, "pair:squeeze:partners");
   Kokkos::deep_copy(d_shares, 0.0);
   const auto atoms = device_atoms();
-  auto ilist = static_cast<NeighListKokkos<DeviceType> *>(list)->d_ilist;
   auto z = d_shares;
   const int nlocal_ = nlocal;
   const bool to_j = neighflag != FULL;
   const bool newton = force->newton_pair != 0;
   Kokkos::parallel_for(
       Kokkos::RangePolicy<DeviceType>(0, list->inum), KOKKOS_LAMBDA(const int ii) {
-        const int i = ilist(ii);
+        const int i = atoms.atom(ii);
         squeeze::atom_capped_partners(atoms, i, skin, [&](int j) {
           Kokkos::atomic_add(&z(i), 1.0);
           if (to_j && (newton || j < nlocal_)) Kokkos::atomic_add(&z(j), 1.0);

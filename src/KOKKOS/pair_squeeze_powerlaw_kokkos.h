@@ -67,9 +67,10 @@ using SqueezeParamsDual = Kokkos::DualView<squeeze::PairParams **, Kokkos::Layou
 template <class DeviceType> struct SqueezeDeviceAtoms {
   typedef ArrayTypes<DeviceType> AT;
   typename AT::t_neighbors_2d d_neighbors;
-  typename AT::t_int_1d_randomread d_numneigh;
+  typename AT::t_int_1d_randomread d_ilist, d_numneigh;
   typename AT::t_x_array_randomread xs;
   typename AT::t_v_array_randomread vs;
+  typename AT::t_f_array fs;
   typename AT::t_float_1d_randomread radii, rmass;
   typename AT::t_int_1d_randomread types;
   typename SqueezeParamsDual<DeviceType>::t_dev_const par;
@@ -84,6 +85,8 @@ template <class DeviceType> struct SqueezeDeviceAtoms {
   }
   KOKKOS_INLINE_FUNCTION double x(int i, int d) const { return xs(i, d); }
   KOKKOS_INLINE_FUNCTION double v(int i, int d) const { return vs(i, d); }
+  KOKKOS_INLINE_FUNCTION double &f(int i, int d) const { return fs(i, d); }
+  KOKKOS_INLINE_FUNCTION int atom(int ii) const { return d_ilist[ii]; }    // the list's ii-th
   KOKKOS_INLINE_FUNCTION double radius(int i) const { return radii[i]; }
   KOKKOS_INLINE_FUNCTION double mass(int i) const { return rmass[i]; }
   KOKKOS_INLINE_FUNCTION double share(int i) const { return shares[i]; }

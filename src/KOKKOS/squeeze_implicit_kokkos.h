@@ -30,6 +30,7 @@ template <class DeviceType> struct KokkosExec {
   };
   using Vec = Vector<double>;
   using IVec = Vector<int>;
+  template <class T> using Array = Vector<T>;
   static constexpr bool in_order = false;    // parallel passes: per-atom sums are gathers
   template <class T> static T *data(Vector<T> &v) { return v.view.data(); }
   // the first n values set to `value`; reallocated only when n outgrows the vector (with room
@@ -68,6 +69,7 @@ template <class DeviceType> struct KokkosExec {
   {
     return Kokkos::atomic_fetch_add(&a, value);
   }
+  KOKKOS_INLINE_FUNCTION static void add(double &a, double value) { Kokkos::atomic_add(&a, value); }
 };
 
 }    // namespace squeeze
