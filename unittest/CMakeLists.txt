@@ -63,11 +63,18 @@ add_test(NAME SqueezeMpiRanks
 set_tests_properties(SqueezeMpiRanks PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV}")
 
 # stable yes on 1, 2 and 4 ranks and with the kk style (issue 9): trajectories to the solver
-# tolerance, tau_min equal
+# tolerance, tau_min equal; the kk style's exchanges in device memory where LAMMPS has the path
+# (SQUEEZE_KK_DEVICE_COMM, src/KOKKOS/squeeze_kokkos_exchange.h)
+if(SQUEEZE_LAMMPS_VERSION GREATER_EQUAL 20250204)
+  set(squeeze_device_comm ON)
+else()
+  set(squeeze_device_comm OFF)
+endif()
 add_test(NAME SqueezeMpiStable
          COMMAND ${CMAKE_COMMAND} -DLMP=${SQUEEZE_LMP_EXE} -DMPIEXEC=${MPIEXEC_EXECUTABLE}
                  -DDECK=${CMAKE_CURRENT_SOURCE_DIR}/in.mpi-stable -DWORK=${CMAKE_BINARY_DIR}/mpi-stable
-                 -DKOKKOS=${SQUEEZE_HAS_KOKKOS} -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_stable.cmake)
+                 -DKOKKOS=${SQUEEZE_HAS_KOKKOS} -DDEVICE_COMM=${squeeze_device_comm}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi_stable.cmake)
 set_tests_properties(SqueezeMpiStable PROPERTIES ENVIRONMENT "${SQUEEZE_TEST_ENV};OMP_PROC_BIND=false")
 
 # ---- squeeze/powerlaw/kk (issue 5): YAML cases with the kk suffix, suspension deck ------------

@@ -2,10 +2,11 @@
 # at dt = 0.05 (most pairs coupled) and n = 1 at dt = 0.01 (1.4 tau_min: about 12% coupled, so the
 # solver's loops run over the coupled pairs' atoms, found across the ranks), and with -DKOKKOS=ON
 # also squeeze/powerlaw/kk (1 and 2 threads, full lists with newton off, 2 ranks; the solve in
-# order, stable_serial auto, and as kernels, no): final positions and velocities within 1e-9 of
+# order, stable_serial auto, and as kernels, no; with package kokkos comm device, whose exchanges
+# run in device memory from LAMMPS 2025 on, DEVICE_COMM): final positions and velocities within 1e-9 of
 # the CPU style on 1 rank (the solver tolerance is 1e-13), and tau_min from compute pair the same
 # in every run to 1e-7 (it was summed over the ranks).
-# cmake -DLMP=... -DMPIEXEC=... -DDECK=... -DWORK=... [-DKOKKOS=ON] -P mpi_stable.cmake
+# cmake -DLMP=... -DMPIEXEC=... -DDECK=... -DWORK=... [-DKOKKOS=ON [-DDEVICE_COMM=ON]] -P mpi_stable.cmake
 # SPDX-License-Identifier: GPL-2.0-or-later
 file(MAKE_DIRECTORY ${WORK})
 execute_process(COMMAND ${LMP} -in ${DECK} -log none -screen none -var setup yes -var out ${WORK}/stable
@@ -21,7 +22,9 @@ if(KOKKOS)
        "kk-t2.on|1|on|-k,on,t,2,-sf,kk,-var,serial,no" "kk-t2-serial.on|1|on|-k,on,t,2,-sf,kk"
        "kk-t2-full.off|1|off|-k,on,t,2,-sf,kk,-pk,kokkos,newton,off,neigh,full,-var,serial,no"
        "kk-t1-full.off|1|off|-k,on,t,1,-sf,kk,-pk,kokkos,newton,off,neigh,full"
-       "kk-2ranks.on|2|on|-k,on,t,1,-sf,kk" "kk-2ranks-kernels.on|2|on|-k,on,t,1,-sf,kk,-var,serial,no")
+       "kk-2ranks.on|2|on|-k,on,t,1,-sf,kk" "kk-2ranks-kernels.on|2|on|-k,on,t,1,-sf,kk,-var,serial,no"
+       "kk-2ranks-device.on|2|on|-k,on,t,1,-sf,kk,-pk,kokkos,comm,device,-var,serial,no"
+       "kk-2ranks-device-serial.on|2|on|-k,on,t,1,-sf,kk,-pk,kokkos,comm,device")
 endif()
 foreach(_case "0.5|0.05" "1.5|0.05" "1|0.01")
   string(REPLACE "|" ";" _case "${_case}")
@@ -52,6 +55,14 @@ foreach(_case "0.5|0.05" "1.5|0.05" "1|0.01")
       file(STRINGS ${WORK}/log.${n}.${run} _solves REGEX "stable mode: [0-9]+ solves")
       if(NOT _kk OR NOT _solves)
         message(FATAL_ERROR "run ${run}: no squeeze/powerlaw/kk list or no stable-mode solver report in its log")
+      endif()
+      # package kokkos comm device, LAMMPS 2025 on: the exchanges ran in device memory (the
+      # style's kokkos pack functions); otherwise through the host
+      file(STRINGS ${WORK}/log.${n}.${run} _device REGEX "ghost exchanges in device memory")
+      if(run MATCHES "-device" AND DEVICE_COMM AND NOT _device)
+        message(FATAL_ERROR "run ${run}: package kokkos comm device, but no exchange in device memory")
+      elseif(_device AND NOT (run MATCHES "-device" AND DEVICE_COMM))
+        message(FATAL_ERROR "run ${run}: exchanges in device memory without package kokkos comm device")
       endif()
     endif()
   endforeach()

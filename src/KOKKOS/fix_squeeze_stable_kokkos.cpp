@@ -42,11 +42,13 @@ PairSqueezePowerlawKokkos<DeviceType> *FixSqueezeStableKokkos<DeviceType>::kk_pa
   return static_cast<PairSqueezePowerlawKokkos<DeviceType> *>(pair);
 }
 
+// through the pair style's device path where it takes one, otherwise this fix's host exchange
 template <class DeviceType>
 void FixSqueezeStableKokkos<DeviceType>::exchange_device(double *data, int width, bool forward)
 {
-  squeeze_kk::exchange_device_array<DeviceType>(this, data, atom->nlocal + atom->nghost, width,
-                                                forward);
+  if (!kk_pair()->exchange_on_device(data, width, forward))
+    squeeze_kk::exchange_device_array<DeviceType>(this, data, atom->nlocal + atom->nghost, width,
+                                                  forward);
 }
 
 // One rank: solve_images() to the device, once per neighbour-list build; false on several ranks

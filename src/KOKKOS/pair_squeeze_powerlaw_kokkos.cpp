@@ -15,6 +15,7 @@
 #include "atom_kokkos.h"
 #include "atom_masks.h"
 #include "comm.h"
+#include "comm_kokkos.h"
 #include "error.h"
 #include "fix.h"
 #include "force.h"
@@ -49,6 +50,9 @@ PairSqueezePowerlawKokkos<DeviceType>::PairSqueezePowerlawKokkos(LAMMPS *lmp) :
   datamask_read =
       X_MASK | V_MASK | F_MASK | TYPE_MASK | RADIUS_MASK | RMASS_MASK | ENERGY_MASK | VIRIAL_MASK;
   datamask_modify = F_MASK | ENERGY_MASK | VIRIAL_MASK;
+#if SQUEEZE_KK_DEVICE_COMM
+  reverse_comm_device = 1;    // CommKokkos: reverse exchanges through the kokkos pack functions
+#endif
 }
 
 template <class DeviceType> PairSqueezePowerlawKokkos<DeviceType>::~PairSqueezePowerlawKokkos()
@@ -93,6 +97,13 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
       !std::is_same<DeviceType, LMPDeviceType>::value;
   const bool device = std::is_same<DeviceType, LMPDeviceType>::value;
   squeeze_compat::kokkos_list_request(this, neighbor, host, device, neighflag == FULL);
+#if SQUEEZE_KK_DEVICE_COMM
+  device_comm = std::is_same<DeviceType, LMPDeviceType>::value;
+  // (CommKokkos copies the package kokkos settings at its init, after this one)
+  if (device_comm && dynamic_cast<CommKokkos *>(comm) && comm->me == 0 &&
+      !(lmp->kokkos->forward_pair_comm_classic || lmp->kokkos->reverse_pair_comm_classic))
+    utils::logmesg(lmp, "pair squeeze/powerlaw/kk: ghost exchanges in device memory\n");
+#endif
 
   // per-type-pair parameters (filled by init_one) and the largest radius per type, on the device
   const int nt = atom->ntypes;
@@ -441,9 +452,8 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
           if (to_j && (newton || j < nlocal_)) Kokkos::atomic_add(&z(j), 1.0);
         });
       });
-  if (newton && to_j)
-    squeeze_kk::exchange_device_array<DeviceType>(this, d_shares.data(), nall, 1, false);
-  squeeze_kk::exchange_device_array<DeviceType>(this, d_shares.data(), nall, 1, true);
+  if (newton && to_j) exchange_device(d_shares.data(), 1, false);
+  exchange_device(d_shares.data(), 1, true);
   auto m_ = rmass;
   Kokkos::parallel_for(
       Kokkos::RangePolicy<DeviceType>(0, nall),
@@ -452,6 +462,108 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::count_pa
   auto host = Kokkos::create_mirror_view(d_shares);
   Kokkos::deep_copy(host, d_shares);
   shares.assign(host.data(), host.data() + nall);
+}
+
+/* ----------------------------------------------------------------------
+   ghost exchanges in the device's memory
+------------------------------------------------------------------------- */
+
+template <class DeviceType>
+bool PairSqueezePowerlawKokkos<DeviceType>::exchange_on_device(double *data, int width,
+                                                               bool forward)
+{
+#if SQUEEZE_KK_DEVICE_COMM
+  auto *const comm_kk = dynamic_cast<CommKokkos *>(comm);    // not comm_style tiled
+  if (!device_comm || !comm_kk ||
+      (forward ? comm_kk->forward_pair_comm_classic : comm_kk->reverse_pair_comm_classic))
+    return false;
+  comm_data = data;
+  comm_width = width;
+  // CommKokkos takes the device path for a style whose execution space is the device's: this
+  // one's where the device is not the host (in a host build, package kokkos comm device: marked
+  // so for the exchange)
+  const ExecutionSpace space = execution_space;
+  execution_space = Device;
+  if (forward)
+    comm->forward_comm(this, width);
+  else
+    comm->reverse_comm(this, width);
+  execution_space = space;
+  comm_data = nullptr;
+  return true;
+#else
+  (void) data;
+  (void) width;
+  (void) forward;
+  return false;
+#endif
+}
+
+#if SQUEEZE_KK_DEVICE_COMM
+template <class DeviceType>
+int PairSqueezePowerlawKokkos<DeviceType>::pack_forward_comm_kokkos(int n, DAT::tdual_int_1d k_list,
+                                                                    squeeze_kk::CommBuffer &k_buf,
+                                                                    int, int *)
+{
+  auto list = k_list.template view<DeviceType>();
+  auto buf = k_buf.template view<DeviceType>();
+  const double *const data = comm_data;
+  const int w = comm_width;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int k) {
+        for (int c = 0; c < w; c++) buf(w * k + c) = data[w * list(k) + c];
+      });
+  return n * w;
+}
+
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::unpack_forward_comm_kokkos(
+    int n, int first, squeeze_kk::CommBuffer &k_buf)
+{
+  auto buf = k_buf.template view<DeviceType>();
+  double *const data = comm_data;
+  const int w = comm_width;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int k) {
+        for (int c = 0; c < w; c++) data[w * (first + k) + c] = buf(w * k + c);
+      });
+}
+
+template <class DeviceType>
+int PairSqueezePowerlawKokkos<DeviceType>::pack_reverse_comm_kokkos(int n, int first,
+                                                                    squeeze_kk::CommBuffer &k_buf)
+{
+  auto buf = k_buf.template view<DeviceType>();
+  const double *const data = comm_data;
+  const int w = comm_width;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int k) {
+        for (int c = 0; c < w; c++) buf(w * k + c) = data[w * (first + k) + c];
+      });
+  return n * w;
+}
+
+// (a swap's send list holds each atom once: no two entries add into the same atom)
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::unpack_reverse_comm_kokkos(
+    int n, DAT::tdual_int_1d k_list, squeeze_kk::CommBuffer &k_buf)
+{
+  auto list = k_list.template view<DeviceType>();
+  auto buf = k_buf.template view<DeviceType>();
+  double *const data = comm_data;
+  const int w = comm_width;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, n), KOKKOS_LAMBDA(const int k) {
+        for (int c = 0; c < w; c++) data[w * list(k) + c] += buf(w * k + c);
+      });
+}
+#endif
+
+template <class DeviceType>
+void PairSqueezePowerlawKokkos<DeviceType>::exchange_device(double *data, int width, bool forward)
+{
+  if (!exchange_on_device(data, width, forward))
+    squeeze_kk::exchange_device_array<DeviceType>(this, data, nall, width, forward);
 }
 
 // the stable mode's fix on this style's device (squeeze/powerlaw/kk/host: on the host)

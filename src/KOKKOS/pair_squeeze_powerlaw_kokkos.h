@@ -28,11 +28,13 @@ PairStyle(squeeze/powerlaw/kk/host,PairSqueezePowerlawKokkos<LMPHostType>);
 
 // Kokkos first: squeeze_core.h turns SQUEEZE_FUNCTION into KOKKOS_INLINE_FUNCTION only when
 // KOKKOS_INLINE_FUNCTION is already defined.
+#include "kokkos_base.h"
 #include "kokkos_type.h"
 #include "pair_kokkos.h"
 
 #include "pair_squeeze_powerlaw.h"
 #include "squeeze_pair_loop.h"
+#include "squeeze_kokkos_exchange.h"
 #include "squeeze_partner_passes.h"
 
 #include <Kokkos_ScatterView.hpp>
@@ -249,7 +251,8 @@ struct PairSqueezePowerlawKernel {
 
 /* ---------------------------------------------------------------------- */
 
-template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueezePowerlaw {
+template <class DeviceType>
+class PairSqueezePowerlawKokkos : public PairSqueezePowerlaw, public KokkosBase {
  public:
   typedef DeviceType device_type;
   typedef ArrayTypes<DeviceType> AT;
@@ -309,6 +312,27 @@ template <class DeviceType> class PairSqueezePowerlawKokkos : public PairSqueeze
  public:
   // public: CUDA's device lambdas may not sit in protected member functions
   void count_partners_kk();
+
+  // A per-atom array in DeviceType's memory (width values per atom) through CommKokkos's device
+  // path (SQUEEZE_KK_DEVICE_COMM), packed and unpacked by kernels: true where done; false where
+  // the caller takes the host path (squeeze_kk::exchange_device_array). Taken as LAMMPS takes it
+  // for its own Kokkos pair styles: unless package kokkos comm/pair/forward (reverse) is host or
+  // no, the default without GPUs.
+  bool exchange_on_device(double *data, int width, bool forward);
+  // the same through either path
+  void exchange_device(double *data, int width, bool forward);
+#if SQUEEZE_KK_DEVICE_COMM
+  int pack_forward_comm_kokkos(int, DAT::tdual_int_1d, squeeze_kk::CommBuffer &, int,
+                               int *) override;
+  void unpack_forward_comm_kokkos(int, int, squeeze_kk::CommBuffer &) override;
+  int pack_reverse_comm_kokkos(int, int, squeeze_kk::CommBuffer &) override;
+  void unpack_reverse_comm_kokkos(int, DAT::tdual_int_1d, squeeze_kk::CommBuffer &) override;
+#endif
+
+ private:
+  bool device_comm = false;       // exchange_on_device() takes the device path
+  double *comm_data = nullptr;    // the array of the device exchange in progress
+  int comm_width = 0;
 };
 
 }    // namespace LAMMPS_NS

@@ -12,7 +12,29 @@
 #include <cstddef>
 #include <string>
 
+// CommKokkos's device path for a pair style's ghost exchanges, both directions, with 1-d send
+// lists (LAMMPS 4 Feb 2025 and later): the Kokkos style's exchanges then stay in the device's
+// memory (PairSqueezePowerlawKokkos::exchange_on_device). Older releases take the host path
+// below.
+#if SQUEEZE_LAMMPS_VERSION >= 20250204
+#define SQUEEZE_KK_DEVICE_COMM 1
+#else
+#define SQUEEZE_KK_DEVICE_COMM 0
+#endif
+
 namespace squeeze_kk {
+
+// the exchange buffer's type: DAT::tdual_xfloat_1d (2025), DAT::tdual_double_1d (2026)
+template <class...> struct make_void {
+  using type = void;
+};
+template <class T, class = void> struct CommBufferOf {
+  using type = typename T::tdual_double_1d;
+};
+template <class T> struct CommBufferOf<T, typename make_void<typename T::tdual_xfloat_1d>::type> {
+  using type = typename T::tdual_xfloat_1d;
+};
+using CommBuffer = typename CommBufferOf<::DAT>::type;
 
 // a view of n entries, reallocated only when n changes (at reneighbouring)
 template <class View> void fit(View &view, std::size_t n, const char *name)
@@ -22,7 +44,7 @@ template <class View> void fit(View &view, std::size_t n, const char *name)
 }
 
 // A per-atom array (nall atoms, width values each) in DeviceType's memory through the host
-// exchange of `owner` (a pair style or fix with exchange(data, width, forward)). CommKokkos sends
+// exchange of `owner` (where the device path is not taken) (a pair style or fix with exchange(data, width, forward)). CommKokkos sends
 // a device style's arrays through pack_*_kokkos() functions, which ours do not have: marked as
 // a host style for the exchange, the owner's host pack functions serve. Where the memory is the
 // host's (Serial, OpenMP) the mirror is the array itself and nothing is copied; on a GPU the
