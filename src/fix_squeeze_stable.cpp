@@ -102,6 +102,16 @@ void FixSqueezeStable::find_holding_fixes()
       move_groups |= fix->groupbit;
     else if (fix->time_integrate)
       integrate_groups |= fix->groupbit;
+    // a fix that reshapes the other forces (projects or averages them) would need the implicit
+    // forces, which come after it, inside its constraint: not something the solve can hold
+    for (const char *constraint : {"^aveforce", "^lineforce", "^planeforce"})
+      if (utils::strmatch(fix->style, constraint))
+        error->all(FLERR,
+                   "pair_style squeeze/powerlaw ... stable yes: fix {} (fix {}) reshapes the "
+                   "forces, but the stable mode adds the lubrication forces after every fix, "
+                   "outside its constraint; use stable no with it, or hold its atoms with fix "
+                   "setforce, fix freeze or fix move",
+                   fix->id, fix->style);
     if (utils::strmatch(fix->style, "^freeze")) set_groups.emplace_back(fix->groupbit, 7);
     const int comps = squeeze_compat::setforce_components(fix);
     if (comps) set_groups.emplace_back(fix->groupbit, comps);

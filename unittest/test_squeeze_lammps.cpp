@@ -447,6 +447,18 @@ TEST(Errors, StableMode)
   setup.push_back("fix step all nve");
   EXPECT_THAT(error_of(setup, {"run_style respa 2 2", "run 0"}),
               HasSubstr("stable yes cannot be combined with run_style respa"));
+  // fixes that project or average the forces: the implicit forces come after them
+  for (const std::string fix : {"lineforce 1 0 0", "planeforce 0 0 1", "aveforce 0 NULL NULL"})
+    EXPECT_THAT(error_of(setup, {"fix shape all " + fix, "run 0"}),
+                HasSubstr("stable yes: fix shape (fix " + fix.substr(0, fix.find(' ')) +
+                          ") reshapes the forces"))
+        << fix;
+  // the same deck runs with the plain mode
+  auto plain = SPHERES;
+  plain.push_back("pair_style squeeze/powerlaw");
+  plain.push_back("pair_coeff * * 1 0.5 0.3");
+  plain.push_back("fix step all nve");
+  EXPECT_EQ(error_of(plain, {"fix shape all lineforce 1 0 0", "run 0"}), "no error");
 }
 
 // Minimisation with stable yes: the plain forces (the implicit step is a step of dynamics)

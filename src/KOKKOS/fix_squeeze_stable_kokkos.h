@@ -37,10 +37,13 @@ template <class DeviceType> class FixSqueezeStableKokkos : public FixSqueezeStab
 
   void stable_step(int vflag) override;
 
+  // the driver's view of this fix (squeeze_stable_step.h); public: CUDA's device lambdas may
+  // not take a private type among their enclosing function's template arguments
+  struct DeviceSide;
+
  private:
   PairSqueezePowerlawKokkos<DeviceType> *kk_pair() const;
   using Exec = squeeze::KokkosExec<DeviceType>;
-  struct DeviceSide;    // the driver's view of this fix (squeeze_stable_step.h)
   squeeze::StableStepArrays<Exec> d_arrays;
   Kokkos::View<int *, DeviceType> d_held;
   Kokkos::View<int *, DeviceType> d_image_owner;    // solve_images() in DeviceType's memory
