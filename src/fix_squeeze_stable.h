@@ -9,7 +9,8 @@
    fix owns the mode's state: the velocities v* the other forces give, the held atoms, the
    solver's pairs and work vectors, its statistics and its ghost exchanges. From the pair style
    it reads the per-type-pair parameters, the form, the neighbour list and the solver settings.
-   KOKKOS/fix_squeeze_stable_kokkos.h runs the same step on a Kokkos device.
+   The step itself is squeeze_stable_step.h, over this fix's host arrays (HostSide);
+   KOKKOS/fix_squeeze_stable_kokkos.h runs the same driver on a Kokkos device.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
