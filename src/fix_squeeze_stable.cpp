@@ -134,32 +134,6 @@ void FixSqueezeStable::find_held_atoms()
    the step
 ------------------------------------------------------------------------- */
 
-namespace {
-// the solver's communication: the fix's exchanges and MPI sums
-// (none where the solve has no ghosts: one rank)
-struct FixComm {
-  FixSqueezeStable *fix;
-  MPI_Comm world;
-  bool newton, ghosts;
-  void forward(double *data, int width)
-  {
-    if (ghosts) fix->exchange(data, width, true);
-  }
-  void reverse(double *data, int width)
-  {
-    if (ghosts && newton) fix->exchange(data, width, false);    // newton off: no ghost terms
-  }
-  void sum(double *data, int count)
-  {
-    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
-  }
-  void restrict_to(const double *atom_flags)
-  {
-    if (ghosts) fix->restrict_exchange(atom_flags);
-  }
-};
-}    // namespace
-
 // what the step's driver asks of the fix (squeeze_stable_step.h), in host memory
 struct FixSqueezeStable::HostSide {
   FixSqueezeStable *fix;
@@ -172,16 +146,18 @@ struct FixSqueezeStable::HostSide {
     return images ? images - fix->atom->nlocal : nullptr;
   }
   void exchange(double *data, int width, bool forward) { fix->exchange(data, width, forward); }
+  void restrict_exchange(const double *atom_flags) { fix->restrict_exchange(atom_flags); }
+  void sum(double *data, int count) { fix->sum_over_ranks(data, count); }
   template <class F> void with_form(const F &f) const
   {
     squeeze::with_form(fix->pair->form_kind(), fix->pair->power_kind(), f);
   }
+  template <class Comm>
   squeeze::ImplicitStats solve(squeeze::ImplicitPair *pairs, int npairs, int nall,
-                               const double *mdt, double *u, bool ghosts) const
+                               const double *mdt, double *u, Comm &comm) const
   {
-    FixComm fc{fix, fix->world, fix->force->newton_pair != 0, ghosts};
-    squeeze::ImplicitSolver<squeeze::SerialExec, FixComm> solver(pairs, npairs, fix->atom->nlocal,
-                                                                 nall, mdt, fc, fix->iwork);
+    squeeze::ImplicitSolver<squeeze::SerialExec, Comm> solver(pairs, npairs, fix->atom->nlocal,
+                                                              nall, mdt, comm, fix->iwork);
     return solver.solve(u, fix->pair->stable_settings());
   }
 };
@@ -193,18 +169,22 @@ void FixSqueezeStable::stable_step(int vflag)
 {
   find_held_atoms();
   const VirialRequest vreq = virial_request(vflag);
-  const squeeze::StableStepRequest req{atom->nlocal,
-                                       atom->nlocal + atom->nghost,
-                                       pair->list->inum,
-                                       update->dt,
-                                       force->newton_pair != 0,
-                                       vreq.global,
-                                       vreq.atom || vreq.centroid};
   HostSide side{this};
-  const squeeze::StableStepResult result =
-      squeeze::stable_step(squeeze::SerialExec(), pair->host_atoms(), side, arrays, req);
+  const squeeze::StableStepResult result = squeeze::stable_step(
+      squeeze::SerialExec(), pair->host_atoms(), side, arrays, step_request(vreq));
   record_solve(result.stats);
   add_virial(vreq, result.virial, arrays.vimpl.data());
+}
+
+squeeze::StableStepRequest FixSqueezeStable::step_request(const VirialRequest &vreq) const
+{
+  return squeeze::StableStepRequest{atom->nlocal,
+                                    atom->nlocal + atom->nghost,
+                                    pair->list->inum,
+                                    update->dt,
+                                    force->newton_pair != 0,
+                                    vreq.global,
+                                    vreq.atom || vreq.centroid};
 }
 
 FixSqueezeStable::VirialRequest FixSqueezeStable::virial_request(int vflag) const

@@ -57,6 +57,10 @@ class FixSqueezeStable : public Fix {
     ghosts.exchange(lmp, static_cast<Fix *>(this), data, width, forward);
   }
   void restrict_exchange(const double *atom_flags) { ghosts.restrict_to(atom_flags); }
+  void sum_over_ranks(double *data, int count)
+  {
+    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
+  }
   // One rank: the owned atom of every ghost (its periodic image), indexed by the ghost's index
   // minus nlocal, whose unknowns the solve takes for the ghost's, so that it exchanges nothing.
   // Several ranks: nullptr (the solve's ghosts are exchanged).
@@ -88,6 +92,8 @@ class FixSqueezeStable : public Fix {
     bool global, atom, centroid;
   };
   VirialRequest virial_request(int vflag) const;
+  // what the driver needs of this step (squeeze_stable_step.h)
+  squeeze::StableStepRequest step_request(const VirialRequest &vreq) const;
   // the step's pair virial into the top-level pair style's: vimpl (6 per atom, host memory)
   // where per-atom virial is asked for
   void add_virial(const VirialRequest &req, const squeeze::Sums<6> &vir, const double *vimpl);

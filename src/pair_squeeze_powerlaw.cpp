@@ -255,18 +255,23 @@ FixSqueezeStable *PairSqueezePowerlaw::add_stable_fix()
       modify->add_fix(stable_fix_id() + " all SQUEEZE_STABLE", 0));
 }
 
-double PairSqueezePowerlaw::mass_of(int i) const
-{
-  return atom->rmass_flag ? atom->rmass[i] : atom->mass[atom->type[i]];
-}
-
+// (no list yet, as for single() before a run: the atoms only)
 PairSqueezePowerlaw::HostAtoms PairSqueezePowerlaw::host_atoms() const
 {
-  return HostAtoms{atom->x,       atom->v,          atom->f,
-                   list->ilist,   atom->radius,     atom->rmass_flag ? atom->rmass : nullptr,
-                   atom->mass,    shares.data(),    static_cast<int>(shares.size()),
-                   atom->type,    list->firstneigh, list->numneigh,
-                   params.data(), atom_ntypes + 1};
+  return HostAtoms{atom->x,
+                   atom->v,
+                   atom->f,
+                   list ? list->ilist : nullptr,
+                   atom->radius,
+                   atom->rmass_flag ? atom->rmass : nullptr,
+                   atom->mass,
+                   shares.data(),
+                   static_cast<int>(shares.size()),
+                   atom->type,
+                   list ? list->firstneigh : nullptr,
+                   list ? list->numneigh : nullptr,
+                   params.data(),
+                   atom_ntypes + 1};
 }
 
 // The counts hold from one neighbour-list build to the next (ghost indices and the list are
@@ -299,7 +304,7 @@ void PairSqueezePowerlaw::count_partners()
   }
   if (newton) exchange(shares.data(), 1, false);
   exchange(shares.data(), 1, true);
-  for (int i = 0; i < nall; i++) shares[i] = squeeze::inverse_mass_share(mass_of(i), shares[i]);
+  for (int i = 0; i < nall; i++) shares[i] = squeeze::inverse_mass_share(atoms.mass(i), shares[i]);
 }
 
 // the partner counts' exchanges (width 1): GhostExchange's pack functions
@@ -740,8 +745,8 @@ double PairSqueezePowerlaw::single(int i, int j, int itype, int jtype, double rs
   for (int d = 0; d < 3; d++) dvdx += (v[i][d] - v[j][d]) * (x[i][d] - x[j][d]);
   const double r = std::sqrt(rsq);
   // the partner counts of the last force evaluation (none yet: the pair alone)
-  const double inv_stop =
-      squeeze::inv_stop_rate_for(p, inverse_mass_share(i), inverse_mass_share(j), update->dt);
+  const HostAtoms atoms = host_atoms();
+  const double inv_stop = squeeze::inv_stop_rate_for(p, atoms.share(i), atoms.share(j), update->dt);
   squeeze::with_form(kind, squeeze::PowKind::GENERAL, [&](auto form, auto) {
     fforce = squeeze::pair_fpair<decltype(form)::value>(p, r, radi, radj, dvdx, inv_stop);
   });

@@ -86,6 +86,7 @@ class PairSqueezePowerlaw : public Pair {
     int atom(int ii) const { return ilists[ii]; }    // the list's ii-th atom
     double radius(int i) const { return radii[i]; }
     double mass(int i) const { return rmass ? rmass[i] : type_mass[types[i]]; }
+    // the partner counts of the last count (none yet: the pair alone, 1 / m)
     double share(int i) const { return i < nshares ? shares[i] : 1.0 / mass(i); }
     const squeeze::PairParams &params(int i, int j) const
     {
@@ -159,7 +160,6 @@ class PairSqueezePowerlaw : public Pair {
   class FixSqueezeStable *stable_fix = nullptr;    // made at init_style
   virtual class FixSqueezeStable *add_stable_fix();
   double no_unconverged = 0.0;    // extract("stable_unconverged") without the stable mode
-  double mass_of(int i) const;    // per-atom or per-type mass
 
   // vreg auto in packings: per atom (owned and ghost) the number z of its vreg-auto pairs that
   // can come inside gapcut before the next neighbour-list build (within gapcut + skin at the
@@ -171,10 +171,6 @@ class PairSqueezePowerlaw : public Pair {
   bigint shares_build;           // neighbor->ncalls when the shares were counted
   bool shares_stale() const;
   void count_partners();
-  double inverse_mass_share(int i) const
-  {
-    return i < static_cast<int>(shares.size()) ? shares[i] : 1.0 / mass_of(i);
-  }
 
   // the partner counts' ghost exchanges (squeeze_exchange.h)
   squeeze_exchange::GhostExchange ghosts;

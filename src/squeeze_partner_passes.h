@@ -77,12 +77,6 @@ SQUEEZE_FUNCTION double atom_relaxation_time(const Atoms &a, int i, bool capping
 struct OutsideTally {
   double count, cmin, cmax;
   SQUEEZE_FUNCTION static OutsideTally none() { return OutsideTally{0.0, INFINITY, 0.0}; }
-  SQUEEZE_FUNCTION void add(const OutsideTally &o)
-  {
-    count += o.count;
-    if (o.cmin < cmin) cmin = o.cmin;
-    if (o.cmax > cmax) cmax = o.cmax;
-  }
 };
 
 // atom i's listed pairs inside gapcut whose c lies outside the form's range, into t

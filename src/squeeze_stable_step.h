@@ -18,9 +18,11 @@
      const int *image_owners()        one rank: the owned atom of each ghost, indexed by the
                                       ghost's index (nullptr: the solve exchanges its ghosts)
      void exchange(double *data, int width, bool forward)   a per-atom array's ghost exchange
+     void restrict_exchange(const double *atom_flags)       the solver's restriction of them
+     void sum(double *data, int count)                       a sum over the ranks
      template <class F> void with_form(const F &f)          f(FormTag, PowTag) of the pair style
-     ImplicitStats solve(ImplicitPair *, int npairs, int nall, const double *mdt, double *u,
-                         bool ghosts)
+     template <class Comm> ImplicitStats solve(ImplicitPair *, int npairs, int nall,
+                                               const double *mdt, double *u, Comm &comm)
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_STABLE_STEP_H
@@ -49,6 +51,26 @@ struct StableStepRequest {
   bool newton;
   bool virial_global;    // the global virial (StableStepResult::virial; otherwise left at 0)
   bool virial_atom;      // per-atom virial (vimpl)
+};
+
+// The solver's communication (squeeze_implicit.h's Comm) through the fix: no exchange where the
+// solve has no ghosts (one rank), none in reverse with newton off (no ghost terms)
+template <class Side> struct StableStepComm {
+  Side *side;
+  bool newton, ghosts;
+  void forward(double *data, int width)
+  {
+    if (ghosts) side->exchange(data, width, true);
+  }
+  void reverse(double *data, int width)
+  {
+    if (ghosts && newton) side->exchange(data, width, false);
+  }
+  void sum(double *data, int count) { side->sum(data, count); }
+  void restrict_to(const double *atom_flags)
+  {
+    if (ghosts) side->restrict_exchange(atom_flags);
+  }
 };
 
 struct StableStepResult {
@@ -141,7 +163,8 @@ StableStepResult stable_step(const Exec &exec, const Atoms &atoms, Side &side,
   const bool ghosts = owner_of == nullptr;
   ImplicitPair *const pairs = Exec::data(arrays.pairs);
   StableStepResult result;
-  result.stats = side.solve(pairs, arrays.npairs, ghosts ? nall : nlocal, mdt, usol, ghosts);
+  StableStepComm<Side> comm{&side, req.newton, ghosts};
+  result.stats = side.solve(pairs, arrays.npairs, ghosts ? nall : nlocal, mdt, usol, comm);
 
   // 4. the pair forces and their virial
   Exec::assign(arrays.fimpl, 3 * static_cast<std::size_t>(nall), 0.0);
@@ -170,7 +193,7 @@ StableStepResult stable_step(const Exec &exec, const Atoms &atoms, Side &side,
           }
       },
       result.virial);
-  if (req.newton && ghosts) side.exchange(fimpl, 3, false);
+  comm.reverse(fimpl, 3);
   exec.for_each(
       nlocal, SQUEEZE_LAMBDA(const int i) {
         for (int d = 0; d < 3; d++)

@@ -72,32 +72,6 @@ template <class DeviceType> bool FixSqueezeStableKokkos<DeviceType>::copy_solve_
 }
 
 namespace {
-// the solver's communication: device arrays through the fix's ghost exchange, MPI sums (no
-// exchange where the solve has no ghosts: one rank). host_flags: the solver's atom flags are in
-// host memory, so that the exchanges can be restricted to the coupled pairs' atoms as the CPU
-// style's are; otherwise every atom travels (the device buffers' copies).
-template <class DeviceType> struct SqueezeKokkosComm {
-  FixSqueezeStableKokkos<DeviceType> *fix;
-  MPI_Comm world;
-  bool newton, ghosts, host_flags;
-  void forward(double *data, int width)
-  {
-    if (ghosts) fix->exchange_device(data, width, true);
-  }
-  void reverse(double *data, int width)
-  {
-    if (ghosts && newton) fix->exchange_device(data, width, false);    // newton off: none
-  }
-  void sum(double *data, int count)
-  {
-    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
-  }
-  void restrict_to(const double *atom_flags)
-  {
-    if (ghosts && host_flags) fix->restrict_exchange(atom_flags);
-  }
-};
-
 template <class DeviceType>
 constexpr bool host_memory =
     std::is_same<typename DeviceType::memory_space, Kokkos::HostSpace>::value;
@@ -126,6 +100,10 @@ template <> struct InOrderSolve<true> {
 // what the step's driver asks of the fix (squeeze_stable_step.h), in DeviceType's memory
 template <class DeviceType> struct FixSqueezeStableKokkos<DeviceType>::DeviceSide {
   FixSqueezeStableKokkos *fix;
+  // the solve in order (solve_in_order): its atom flags are then in host memory, so that the
+  // exchanges can be restricted to the coupled pairs' atoms as the CPU style's are; otherwise
+  // every atom travels
+  bool in_order = false;
   const int *held_flags() const { return fix->d_held.data(); }
   const int *image_owners() const
   {
@@ -135,24 +113,28 @@ template <class DeviceType> struct FixSqueezeStableKokkos<DeviceType>::DeviceSid
   {
     fix->exchange_device(data, width, forward);
   }
+  void restrict_exchange(const double *atom_flags) const
+  {
+    if (in_order) fix->restrict_exchange(atom_flags);
+  }
+  void sum(double *data, int count) const { fix->sum_over_ranks(data, count); }
   template <class F> void with_form(const F &f) const
   {
     // (form exact: refused by the pair style's init_style())
     squeeze::with_form<false>(fix->pair->form_kind(), fix->pair->power_kind(), f);
   }
+  template <class Comm>
   squeeze::ImplicitStats solve(squeeze::ImplicitPair *pairs, int npairs, int nall,
-                               const double *mdt, double *u, bool ghosts) const
+                               const double *mdt, double *u, Comm &comm)
   {
     const int nlocal = fix->atom->nlocal;
-    const bool in_order = fix->solve_in_order(npairs);
-    SqueezeKokkosComm<DeviceType> kc{fix, fix->world, fix->force->newton_pair != 0, ghosts,
-                                     in_order};
+    in_order = fix->solve_in_order(npairs);
     const squeeze::ImplicitSettings set = fix->pair->stable_settings();
     if (in_order)
-      return InOrderSolve<host_memory<DeviceType>>::run(kc, pairs, npairs, nlocal, nall, mdt, u,
+      return InOrderSolve<host_memory<DeviceType>>::run(comm, pairs, npairs, nlocal, nall, mdt, u,
                                                         fix->h_iwork, set);
-    squeeze::ImplicitSolver<Exec, SqueezeKokkosComm<DeviceType>> solver(pairs, npairs, nlocal, nall,
-                                                                        mdt, kc, fix->d_iwork);
+    squeeze::ImplicitSolver<Exec, Comm> solver(pairs, npairs, nlocal, nall, mdt, comm,
+                                               fix->d_iwork);
     return solver.solve(u, set);
   }
 };
@@ -176,12 +158,9 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::stable_step
   }
 
   const VirialRequest vreq = virial_request(vflag);
-  const squeeze::StableStepRequest req{
-      nlocal,      nlocal + atom->nghost,     kp->list->inum, update->dt, force->newton_pair != 0,
-      vreq.global, vreq.atom || vreq.centroid};
   DeviceSide side{this};
   const squeeze::StableStepResult result =
-      squeeze::stable_step(Exec(), kp->device_atoms(), side, d_arrays, req);
+      squeeze::stable_step(Exec(), kp->device_atoms(), side, d_arrays, step_request(vreq));
   atomKK->modified(execution_space, F_MASK);
   record_solve(result.stats);
 

@@ -98,10 +98,12 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::init_sty
   const bool device = std::is_same<DeviceType, LMPDeviceType>::value;
   squeeze_compat::kokkos_list_request(this, neighbor, host, device, neighflag == FULL);
 #if SQUEEZE_KK_DEVICE_COMM
-  device_comm = std::is_same<DeviceType, LMPDeviceType>::value;
-  // (CommKokkos copies the package kokkos settings at its init, after this one)
-  if (device_comm && dynamic_cast<CommKokkos *>(comm) && comm->me == 0 &&
-      !(lmp->kokkos->forward_pair_comm_classic || lmp->kokkos->reverse_pair_comm_classic))
+  // as CommKokkos would take it (it copies the package kokkos settings at its init, after this
+  // one; comm_style tiled has no device path), both directions or neither
+  device_comm = std::is_same<DeviceType, LMPDeviceType>::value &&
+      dynamic_cast<CommKokkos *>(comm) &&
+      !(lmp->kokkos->forward_pair_comm_classic || lmp->kokkos->reverse_pair_comm_classic);
+  if (device_comm && comm->me == 0)
     utils::logmesg(lmp, "pair squeeze/powerlaw/kk: ghost exchanges in device memory\n");
 #endif
 
@@ -473,10 +475,7 @@ bool PairSqueezePowerlawKokkos<DeviceType>::exchange_on_device(double *data, int
                                                                bool forward)
 {
 #if SQUEEZE_KK_DEVICE_COMM
-  auto *const comm_kk = dynamic_cast<CommKokkos *>(comm);    // not comm_style tiled
-  if (!device_comm || !comm_kk ||
-      (forward ? comm_kk->forward_pair_comm_classic : comm_kk->reverse_pair_comm_classic))
-    return false;
+  if (!device_comm) return false;
   comm_data = data;
   comm_width = width;
   // CommKokkos takes the device path for a style whose execution space is the device's: this

@@ -316,8 +316,8 @@ class PairSqueezePowerlawKokkos : public PairSqueezePowerlaw, public KokkosBase 
   // A per-atom array in DeviceType's memory (width values per atom) through CommKokkos's device
   // path (SQUEEZE_KK_DEVICE_COMM), packed and unpacked by kernels: true where done; false where
   // the caller takes the host path (squeeze_kk::exchange_device_array). Taken as LAMMPS takes it
-  // for its own Kokkos pair styles: unless package kokkos comm/pair/forward (reverse) is host or
-  // no, the default without GPUs.
+  // for its own Kokkos pair styles: unless package kokkos comm/pair/forward or comm/pair/reverse
+  // is host or no (the default without GPUs), decided at init.
   bool exchange_on_device(double *data, int width, bool forward);
   // the same through either path
   void exchange_device(double *data, int width, bool forward);
