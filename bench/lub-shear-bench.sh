@@ -9,7 +9,9 @@
 #   plain     the plain mode at 0.5x the smallest tau_min the first stable run sampled (every 50
 #             steps)
 #   reference the plain mode at 0.2x that tau_min (the converged stress)
-# Prints wall time, the mean shear stress over the last strain 2 with the standard error of its
+# Prints the wall time of the time stepping (the runs' LAMMPS Loop times: wall time per simulated
+# strain, without the process's start, about 0.4 s here, the same for every run, mostly MPI_Init
+# waiting; the CSV keeps the process's wall time as process_s), the mean shear stress over the last strain 2 with the standard error of its
 # 8 block means, the stress differences to the reference, the wall ratio plain / stable, CG
 # iterations per solve and the largest overlap; writes doc/lub-shear-bench.{csv,png} (stress
 # error against wall time). Prints figures; not a timed test. Issue 21's goals are printed last.
@@ -65,8 +67,8 @@ settings() { case $1 in 0.5) echo "0.001 0.001";; 1) echo "0.001 0.1";; 1.5) ech
 # the stable runs: dt and stable_tol
 stable_runs=("5e-4 1e-6" "5e-4 1e-4" "1e-3 1e-4")
 
-run() {    # tag n dt stable tol -> prints "wall stress stderr tau_min_min cg overlap unconverged"
-  local tag=$1 n=$2 dt=$3 stable=$4 tol=${5:-1e-6} smin vreg t0 wall
+run() {    # tag n dt stable tol -> prints "wall stress stderr tau_min_min cg overlap unconverged process"
+  local tag=$1 n=$2 dt=$3 stable=$4 tol=${5:-1e-6} smin vreg t0 wall process
   read -r smin vreg <<< "$(settings "$n")"
   [ -z "${smin_override:-}" ] || smin=$smin_override
   t0=$(date +%s.%N)
@@ -75,7 +77,8 @@ run() {    # tag n dt stable tol -> prints "wall stress stderr tau_min_min cg ov
     -var n "$n" -var rate 1 -var rho 0.04 -var smin "$smin" -var vreg_strain "$vreg" -var dt_strain "$dt" \
     -var stable "$stable" -var stable_tol "$tol" -var strain_pre $strain_pre -var strain_avg $strain_avg -var blocks 8 \
     -var thermo_every 50 -var dumps 16 -var tag "$tag" > /dev/null
-  wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+  process=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+  wall=$(awk '/^Loop time of/ { s += $4 } END { printf "%.2f", s }' log.$tag)
   local stress err taumin cg ov unconv
   stress=$(awk '/^RESULT/ { print $9 }' log.$tag)
   err=$(grep -v '^#' $tag.blocks | awk '{ v[++k] = $2; m += $2 } END { m /= k; for (i = 1; i <= k; i++) q += (v[i] - m)^2
@@ -85,30 +88,30 @@ run() {    # tag n dt stable tol -> prints "wall stress stderr tau_min_min cg ov
   cg=$(grep -o "CG iterations [0-9.e+-]* per solve" log.$tag | awk '{ s += $3; k++ } END { printf "%.0f", k ? s / k : 0 }')
   unconv=$(grep -o "[0-9]* not converged" log.$tag | awk '{ s += $1 } END { print s + 0 }')
   ov=$(awk -f "$deck/overlap.awk" $tag.snap.dump | awk '{ print $1 }')
-  echo "$wall $stress $err $taumin $cg $ov $unconv"
+  echo "$wall $stress $err $taumin $cg $ov $unconv $process"
 }
 
-echo "n,run,dt,dt_over_tau_min,wall_s,stress,stderr,rel_diff_to_reference,cg_per_solve,overlap,unconverged,stable_tol" > "$csv"
+echo "n,run,dt,dt_over_tau_min,wall_s,stress,stderr,rel_diff_to_reference,cg_per_solve,overlap,unconverged,stable_tol,process_s" > "$csv"
 summary=()
 for n in $ns; do
   stable_rows=()
   tau=
   for k in "${!stable_runs[@]}"; do
     read -r dt_s tol_s <<< "${stable_runs[$k]}"
-    read -r w_s s_s e_s tau_s cg_s ov_s un_s <<< "$(run stable.$n.$k "$n" "$dt_s" yes "$tol_s")"
+    read -r w_s s_s e_s tau_s cg_s ov_s un_s pr_s <<< "$(run stable.$n.$k "$n" "$dt_s" yes "$tol_s")"
     [ -n "$tau" ] || tau=$tau_s    # the plain runs' dt: from the first stable run
-    stable_rows+=("stable $dt_s $w_s $s_s $e_s $cg_s $ov_s $un_s $tol_s")
+    stable_rows+=("stable $dt_s $w_s $s_s $e_s $cg_s $ov_s $un_s $tol_s $pr_s")
   done
   dt_p=$(awk -v t="$tau" 'BEGIN { printf "%.4g", 0.5 * t }')
   dt_r=$(awk -v t="$tau" 'BEGIN { printf "%.4g", 0.2 * t }')
-  read -r w_p s_p e_p _ _ ov_p _ <<< "$(run plain.$n "$n" "$dt_p" no)"
-  read -r w_r s_r e_r _ _ ov_r _ <<< "$(run reference.$n "$n" "$dt_r" no)"
+  read -r w_p s_p e_p _ _ ov_p _ pr_p <<< "$(run plain.$n "$n" "$dt_p" no)"
+  read -r w_r s_r e_r _ _ ov_r _ pr_r <<< "$(run reference.$n "$n" "$dt_r" no)"
   diff() { awk -v a="$1" -v b="$s_r" 'BEGIN { printf "%+.2f%%", 100 * (a - b) / b }'; }
   reldiff() { awk -v a="$1" -v b="$s_r" 'BEGIN { printf "%.3e", (a - b) / b }'; }
-  for row in "${stable_rows[@]}" "plain $dt_p $w_p $s_p $e_p - $ov_p 0 -" \
-             "reference $dt_r $w_r $s_r $e_r - $ov_r 0 -"; do
+  for row in "${stable_rows[@]}" "plain $dt_p $w_p $s_p $e_p - $ov_p 0 - $pr_p" \
+             "reference $dt_r $w_r $s_r $e_r - $ov_r 0 - $pr_r"; do
     set -- $row
-    echo "$n,$1,$2,$(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.3g", d / t }'),$3,$4,$5,$(reldiff "$4"),$6,$7,$8,$9" >> "$csv"
+    echo "$n,$1,$2,$(awk -v d="$2" -v t="$tau" 'BEGIN { printf "%.3g", d / t }'),$3,$4,$5,$(reldiff "$4"),$6,$7,$8,$9,${10}" >> "$csv"
   done
   refbar="+-$(awk -v e="$e_r" -v s="$s_r" 'BEGIN { printf "%.2f%%", 100 * e / s }')"
   summary+=("$(printf "  %-4s %-9.3g %-22s %8s %8s %7s %6s %7s  %-18s %-8s %5s %8s" "$n" "$tau" "plain (0.5 tau_min)" \
@@ -127,7 +130,7 @@ done
 # stable mode alone at dt = 5e-4 (5 steps per contact)
 stiff=""
 if [[ " $ns " == *" 1.5 "* ]]; then
-  read -r w_x _ _ tau_x cg_x _ un_x <<< "$(smin_override=0.001 run stiff.1.5 1.5 5e-4 yes 1e-4)"
+  read -r w_x _ _ tau_x cg_x _ un_x _ <<< "$(smin_override=0.001 run stiff.1.5 1.5 5e-4 yes 1e-4)"
   stiff="  n = 1.5, smin 0.001 (plain out of reach: tau_min $(awk -v t="$tau_x" 'BEGIN { printf "%.2g, dt = %.0f tau_min", t, 5e-4 / t }')): stable 5e-4, tol 1e-4: $w_x s, CG $cg_x per solve, $un_x unconverged"
 fi
 
@@ -135,7 +138,8 @@ echo "lub-shear-bench: $(basename "$lmp"), 216 spheres, phi 0.40, rate 1, St 0.0
 printf "  %-4s %-9s %-22s %8s %8s %7s %6s %7s  %-18s %-8s %5s %8s\n" n tau_min "run (dt)" "tol" "wall [s]" "ratio" "step" "unconv" \
   "stress (diff)" "ref err" "CG" "overlap"
 printf "%s\n" "${summary[@]}"
-echo "  (stress: mean sigma_xy over strain $strain_avg and its difference to the reference at 0.2 tau_min;"
+echo "  (wall: the runs' Loop times, the process's start left out;"
+echo "   stress: mean sigma_xy over strain $strain_avg and its difference to the reference at 0.2 tau_min;"
 echo "   ref err: standard error of the reference's 8 block means; ratio: plain wall / stable wall;"
 echo "   step: the wall time of a step against a plain step's;"
 echo "   unconv: solves not converged; CG: iterations per solve; overlap: the largest, of the diameter)"

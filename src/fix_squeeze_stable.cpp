@@ -11,6 +11,7 @@
 #include "force.h"
 #include "modify.h"
 #include "neigh_list.h"
+#include "neighbor.h"
 #include "pair_squeeze_powerlaw.h"
 #include "squeeze_compat.h"
 #include "squeeze_dispatch.h"
@@ -154,11 +155,11 @@ struct FixSqueezeStable::HostSide {
   }
   template <class Comm>
   squeeze::ImplicitStats solve(squeeze::ImplicitPair *pairs, int npairs, int nall,
-                               const double *mdt, double *u, Comm &comm) const
+                               const double *mdt, double *u, const double *start, Comm &comm) const
   {
     squeeze::ImplicitSolver<squeeze::SerialExec, Comm> solver(pairs, npairs, fix->atom->nlocal,
                                                               nall, mdt, comm, fix->iwork);
-    return solver.solve(u, fix->pair->stable_settings());
+    return solver.solve(u, fix->pair->stable_settings(), start);
   }
 };
 
@@ -173,6 +174,7 @@ void FixSqueezeStable::stable_step(int vflag)
   const squeeze::StableStepResult result = squeeze::stable_step(
       squeeze::SerialExec(), pair->host_atoms(), side, arrays, step_request(vreq));
   record_solve(result.stats);
+  keep_forces_step();
   add_virial(vreq, result.virial, arrays.vimpl.data());
 }
 
@@ -183,6 +185,8 @@ squeeze::StableStepRequest FixSqueezeStable::step_request(const VirialRequest &v
                                     pair->list->inum,
                                     update->dt,
                                     force->newton_pair != 0,
+                                    neighbor->ago > 0 && forces_step == update->ntimestep - 1 &&
+                                        forces_nlocal == atom->nlocal,
                                     vreq.global,
                                     vreq.atom || vreq.centroid};
 }

@@ -27,6 +27,7 @@ FixStyle(SQUEEZE_STABLE,FixSqueezeStable);
 #include "fix.h"
 #include "squeeze_exchange.h"
 #include "squeeze_stable_step.h"
+#include "update.h"
 
 #include <utility>
 #include <vector>
@@ -97,6 +98,16 @@ class FixSqueezeStable : public Fix {
   // the step's pair virial into the top-level pair style's: vimpl (6 per atom, host memory)
   // where per-atom virial is asked for
   void add_virial(const VirialRequest &req, const squeeze::Sums<6> &vir, const double *vimpl);
+
+  // the step whose pair forces the arrays keep (-1: none), and its atom count: where the next
+  // step has the same atoms (no reneighbouring since), they start its solve
+  bigint forces_step = -1;
+  int forces_nlocal = -1;
+  void keep_forces_step()
+  {
+    forces_step = update->ntimestep;
+    forces_nlocal = atom->nlocal;
+  }
 
   // statistics of the solves since the last report, and the warning of one that did not converge
   void record_solve(const squeeze::ImplicitStats &st);

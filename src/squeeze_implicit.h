@@ -82,7 +82,9 @@ template <class Exec, class Comm> class ImplicitSolver {
   {
   }
 
-  ImplicitStats solve(double *u, const ImplicitSettings &set)
+  // start (owned atoms, or nullptr): where Newton starts instead of u's last drift, which the
+  // split still takes for the explicit pairs' speeds
+  ImplicitStats solve(double *u, const ImplicitSettings &set, const double *start = nullptr)
   {
     ImplicitStats st;
     const double *m = mdt;
@@ -92,6 +94,11 @@ template <class Exec, class Comm> class ImplicitSolver {
         });
     comm.forward(u, 3);
     partition(u, set.stiff_only);
+    if (start) {
+      exec.for_each(
+          3 * nlocal, SQUEEZE_LAMBDA(const int k) { u[k] = m[k] == 0.0 ? 0.0 : start[k]; });
+      comm.forward(u, 3);
+    }
     // a pair whose explicit step would close its gap too far joins the coupled solve, which is
     // then solved again (from its last solution); a few rounds at most, in practice one
     ImplicitPair *P = pairs;
@@ -145,7 +152,12 @@ template <class Exec, class Comm> class ImplicitSolver {
   // Newton, PCG and the line search over the coupled pairs (squeeze_implicit_newton.h)
   void solve_coupled(double *u, const ImplicitSettings &set, ImplicitStats &st);
   void newton_rounds(double *u, const ImplicitSettings &set, ImplicitStats &st);
-  double gradient(const double *u);
+  struct GradientAt {
+    double residual, phi, slope;    // the relative residual, Phi, g . w (gradient's w)
+  };
+  GradientAt gradient(const double *u, const double *w = nullptr);
+  GradientAt newton_step(double *u, const GradientAt &at);
+  void move_along_p(double *u, double by);
   double product(const double *w, double *out);
   void build_preconditioner();
   void fit_cg_vectors();
@@ -160,7 +172,7 @@ template <class Exec, class Comm> class ImplicitSolver {
   double scale_by_blocks(const double *in, double *out);
   void line_values(const double *u, const double *w, double alpha, double &phi, double &dphi,
                    bool fresh = false);
-  double line_search(const double *u);
+  double line_search(const double *u, double phi0, double d0, double phi, double dphi);
 
   ImplicitPair *pairs;
   const int npairs, nlocal, nall;

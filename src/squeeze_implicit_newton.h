@@ -92,7 +92,6 @@ template <class Exec, class Comm>
 inline void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitSettings &set,
                                                       ImplicitStats &st)
 {
-  const std::size_t n3 = 3 * static_cast<std::size_t>(nall);
   const int *A = Exec::data(active);
   // One pass for three things. The guess or zero (v = v*) for the coupled atoms, whichever has
   // the lower Phi. The speed scale of the scene: RMS over the pairs of the approach speeds that
@@ -144,14 +143,10 @@ inline void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitS
   }
   for (int round = 0; round <= set.max_guard; ++round) {
     st.guard_rounds = round;
-    bool done = false;
+    GradientAt at = gradient(u);
     for (int it = 0; it < set.max_newton; ++it) {
-      st.residual = gradient(u);
-      last_residual = st.residual;
-      if (st.residual <= set.tol) {
-        done = true;
-        break;
-      }
+      st.residual = last_residual = at.residual;
+      if (st.residual <= set.tol) break;
       ++st.newton;
       // CG to the relative accuracy of the residual itself (the forcing term of quadratic
       // convergence; sqrt of it, superlinear, took more Newton iterations and as many CG ones),
@@ -159,13 +154,10 @@ inline void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitS
       const double needed = 0.5 * set.tol / st.residual;
       const double eta = std::fmin(0.1, quadratic ? needed : std::fmax(needed, st.residual));
       st.cg += newton_direction(eta, set.max_cg);
-      double *pd = Exec::data(p);
-      comm.forward(pd, 3);
-      const double alpha = line_search(u);
-      exec.for_each(
-          static_cast<int>(n3), SQUEEZE_LAMBDA(const int k) { u[k] += alpha * pd[k]; });
+      comm.forward(Exec::data(p), 3);
+      at = newton_step(u, at);
     }
-    if (!done) st.residual = gradient(u);
+    st.residual = at.residual;
     st.converged = st.residual <= set.tol;
     // gap guard: raise the multipliers of the pairs that close too far; done when none does
     ImplicitPair *P = pairs;
@@ -189,9 +181,11 @@ inline void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitS
 }
 
 // gradient of Phi at u into g (owned), pair speeds, forces and Newton slopes; the relative
-// residual |g| / (|m u / dt| + |sum of pair forces|) over the free degrees of freedom
+// residual |g| / (|m u / dt| + |sum of pair forces|) over the free degrees of freedom, Phi(u),
+// and g . w where w is given (with ghosts)
 template <class Exec, class Comm>
-inline double ImplicitSolver<Exec, Comm>::gradient(const double *u)
+inline typename ImplicitSolver<Exec, Comm>::GradientAt
+ImplicitSolver<Exec, Comm>::gradient(const double *u, const double *w)
 {
   ++passes;
   double *G = Exec::data(g);
@@ -208,12 +202,16 @@ inline double ImplicitSolver<Exec, Comm>::gradient(const double *u)
   const bool far = last_residual > 0.3;
   const int *A = Exec::data(active);
   double *H = Exec::data(hot), *T = Exec::data(pair_vec);
-  exec.for_each(
-      nactive, SQUEEZE_LAMBDA(const int t) {
+  Sums<1> pair_phi;
+  exec.sum(
+      nactive,
+      SQUEEZE_LAMBDA(const int t, Sums<1> &acc) {
         ImplicitPair &q = P[A[t]];
         const double V = q.vstar + pair_approach(q, u);
         q.speed = V;
-        q.force = damper_force(q.law, V) + guard_force(q, V);
+        const double F = damper_force(q.law, V);
+        q.force = F + guard_force(q, V);
+        acc.v[0] += q.weight() * (damper_potential_from_force(q.law, V, F) + guard_potential(q, V));
         const double Vm = std::fabs(V) < floor_now ? floor_now : std::fabs(V);
         double slope;
         if (q.law.n < 1.0) {
@@ -228,7 +226,8 @@ inline double ImplicitSolver<Exec, Comm>::gradient(const double *u)
         if (q.v_max < INFINITY && q.lambda + q.rho() * (V - q.v_max) > 0.0) slope += q.rho();
         H[4 * t + 3] = slope;
         for (int c = 0; c < 3; c++) T[3 * t + c] = q.force * q.e[c];
-      });
+      },
+      pair_phi);
   // -sum of the pair forces on each atom (+e on i, -e on j)
   const int *F = Exec::data(first), *I = Exec::data(incidence);
   atoms_for_each(
@@ -245,9 +244,11 @@ inline double ImplicitSolver<Exec, Comm>::gradient(const double *u)
       });
   comm.reverse(G, 3);
   const double *m = mdt, *X = Exec::data(gext);
-  Sums<3> norms;    // |g|^2, |m u / dt|^2, |pair forces|^2
+  const bool along = w != nullptr;
+  // |g|^2, |m u / dt|^2, |pair forces|^2, Phi's terms of the degrees of freedom, g . w
+  Sums<5> sums;
   dofs_sum(
-      SQUEEZE_LAMBDA(const int k, Sums<3> &acc) {
+      SQUEEZE_LAMBDA(const int k, Sums<5> &acc) {
         if (m[k] == 0.0) {
           G[k] = 0.0;
           return;
@@ -258,14 +259,21 @@ inline double ImplicitSolver<Exec, Comm>::gradient(const double *u)
         acc.v[2] += pair_forces * pair_forces;
         G[k] = pair_forces + inertia;
         acc.v[0] += G[k] * G[k];
+        acc.v[3] += (0.5 * inertia + X[k]) * u[k];
+        if (along) acc.v[4] += G[k] * w[k];
       },
-      norms);
-  comm.sum(norms.v, 3);
+      sums);
+  sums.v[3] += pair_phi.v[0];
+  comm.sum(sums.v, 5);
   // the other atoms: g = 0, m u / dt = -X, pair forces X
-  norms.v[1] += uncoupled_sq;
-  norms.v[2] += uncoupled_sq;
-  if (norms.v[0] == 0.0) return 0.0;
-  return std::sqrt(norms.v[0]) / (std::sqrt(norms.v[1]) + std::sqrt(norms.v[2]));
+  sums.v[1] += uncoupled_sq;
+  sums.v[2] += uncoupled_sq;
+  GradientAt at;
+  at.phi = sums.v[3];
+  at.slope = sums.v[4];
+  at.residual =
+      sums.v[0] == 0.0 ? 0.0 : std::sqrt(sums.v[0]) / (std::sqrt(sums.v[1]) + std::sqrt(sums.v[2]));
+  return at;
 }
 
 // out = H w over the owned atoms (w needs its ghosts); returns w . out (global)
@@ -661,9 +669,54 @@ inline int ImplicitSolver<Exec, Comm>::newton_direction(double eta, int max_cg)
   return it;
 }
 
-// Phi(u + alpha w) and its derivative in alpha (u, w with ghosts). The pairs' speeds at u are
-// those gradient(u) left; their rates along w are computed by the first call of a line
-// (fresh) and kept for its other points.
+// The step along p from u, where the gradient is `at`; u moves, and the gradient at the new u is
+// returned. Phi is convex along the line, so its derivative tells on which side of the minimum
+// a point lies. The Newton step u + p is tried first, with the gradient there, which the next
+// iteration needs anyway: it is taken where Phi still descends there but has flattened (|dPhi|
+// at most 0.1 of its start: the strong Wolfe condition; Phi fell), or where it passed the
+// minimum and fell enough (Armijo). CG's step on a quadratic Phi ends at the minimum, so the
+// full step is the rule and costs no pass over the pairs of its own. Otherwise a line search
+// from u + p: where Phi is still steep, the step is stretched (x4) while it descends (the Newton
+// matrix overestimates dF/dV of a pair whose speed crosses zero for n < 1, and its steps are
+// then short); where the step passed the minimum, secant steps on dPhi/dalpha go back. The
+// derivative, a sum without cancellation, still decides where rounding hides Phi's decrease
+// near the solution.
+template <class Exec, class Comm>
+inline typename ImplicitSolver<Exec, Comm>::GradientAt
+ImplicitSolver<Exec, Comm>::newton_step(double *u, const GradientAt &at)
+{
+  // the slope at 0 is grad Phi . p (g is the gradient at u)
+  const double *G = Exec::data(g), *Pv = Exec::data(p);
+  Sums<1> s0;
+  dofs_sum(
+      SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += G[k] * Pv[k]; }, s0);
+  comm.sum(s0.v, 1);
+  const double d0 = s0.v[0];
+  if (!(d0 < 0.0)) return at;    // no descent: u stays (the caller's Newton iterations end)
+  move_along_p(u, 1.0);
+  const GradientAt full = gradient(u, Pv);
+  const bool taken = full.slope < 0.0 ? full.slope >= 0.1 * d0
+                                      : full.slope == 0.0 || full.phi <= at.phi + 1e-4 * d0;
+  if (taken) return full;
+  // the line search, from u + p (the pairs' speeds are there): alpha along p from the old u
+  const double alpha = line_search(u, at.phi, d0, full.phi, full.slope);
+  if (alpha == 1.0) return full;
+  move_along_p(u, alpha - 1.0);
+  return gradient(u);
+}
+
+// u += by p (owned and ghost atoms)
+template <class Exec, class Comm>
+inline void ImplicitSolver<Exec, Comm>::move_along_p(double *u, double by)
+{
+  const double *Pv = Exec::data(p);
+  exec.for_each(
+      3 * nall, SQUEEZE_LAMBDA(const int k) { u[k] += by * Pv[k]; });
+}
+
+// Phi(u + (alpha - 1) w) and its derivative in alpha (u, w with ghosts): u is the Newton step's
+// end, whose pair speeds gradient() left; the speeds' rates along w are computed by the first
+// call of a line (fresh) and kept for its other points.
 template <class Exec, class Comm>
 inline void ImplicitSolver<Exec, Comm>::line_values(const double *u, const double *w, double alpha,
                                                     double &phi, double &dphi, bool fresh)
@@ -673,6 +726,7 @@ inline void ImplicitSolver<Exec, Comm>::line_values(const double *u, const doubl
   const double *m = mdt, *X = Exec::data(gext);
   const int *A = Exec::data(active);
   double *L = Exec::data(pair_value);
+  const double beyond = alpha - 1.0;
   Sums<2> sp, sd;
   exec.sum(
       nactive,
@@ -680,7 +734,7 @@ inline void ImplicitSolver<Exec, Comm>::line_values(const double *u, const doubl
         const ImplicitPair &qq = P[A[t]];
         if (fresh) L[t] = pair_approach(qq, w);
         const double dV = L[t];
-        const double V = qq.speed + alpha * dV;
+        const double V = qq.speed + beyond * dV;
         const double F = damper_force(qq.law, V);
         acc.v[0] +=
             qq.weight() * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
@@ -690,7 +744,7 @@ inline void ImplicitSolver<Exec, Comm>::line_values(const double *u, const doubl
   dofs_sum(
       SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
         if (m[k] == 0.0) return;
-        const double uk = u[k] + alpha * w[k];
+        const double uk = u[k] + beyond * w[k];
         acc.v[0] += (0.5 * m[k] * uk + X[k]) * uk;    // with the explicit pairs' loads
         acc.v[1] += (m[k] * uk + X[k]) * w[k];
       },
@@ -701,52 +755,45 @@ inline void ImplicitSolver<Exec, Comm>::line_values(const double *u, const doubl
   dphi = s[1];
 }
 
-// step length along p. Phi is convex along the line, so its derivative tells on which side of
-// the minimum a point lies. The Newton step is taken where Phi is still descending there
-// (then Phi fell) or falls enough (Armijo); where it is still descending, the step is also
-// stretched (x4) while it descends: the Newton matrix overestimates dF/dV of a pair whose
-// speed crosses zero for n < 1, and its steps are then short. Where the Newton step passed the
-// minimum, secant steps on dPhi/dalpha go back. The derivative, a sum without cancellation,
-// still decides where rounding hides Phi's decrease near the solution.
+// the step length alpha along p from the Newton step's start (Phi phi0, slope d0 < 0), where
+// the full step (Phi phi, slope dphi) was not taken; u is the full step's end (newton_step)
 template <class Exec, class Comm>
-inline double ImplicitSolver<Exec, Comm>::line_search(const double *u)
+inline double ImplicitSolver<Exec, Comm>::line_search(const double *u, double phi0, double d0,
+                                                      double phi, double dphi)
 {
-  // the slope at 0 is grad Phi . p (g is the gradient at u); Phi(u) only where Armijo needs it
-  const double *G = Exec::data(g), *Pv = Exec::data(p);
-  Sums<1> s0;
-  dofs_sum(
-      SQUEEZE_LAMBDA(const int k, Sums<1> &acc) { acc.v[0] += G[k] * Pv[k]; }, s0);
-  comm.sum(s0.v, 1);
-  const double d0 = s0.v[0];
-  if (!(d0 < 0.0)) return 0.0;
-  double alpha = 1.0, phi, dphi;
-  line_values(u, Pv, alpha, phi, dphi, true);
-  // the full step, where it reaches close to the minimum along the line (|dPhi| at most 0.1 of
-  // its start: the strong Wolfe condition; Phi fell, since it still descends there). CG's
-  // step on a quadratic Phi ends at the minimum, and stretching it would cost two passes more.
-  if (dphi < 0.0 && dphi >= 0.1 * d0) return alpha;
+  const double *Pv = Exec::data(p);
+  double alpha = 1.0;
+  bool fresh = true;
+  const auto at = [&](double a) {
+    line_values(u, Pv, a, phi, dphi, fresh);
+    fresh = false;
+  };
   if (dphi < 0.0) {
-    double lo = alpha, dlo = dphi;
+    // stretched to the root of the secant of dPhi through the last two points (from 0 and the
+    // full step), 1.25x to 4x the step, until Phi has flattened or passed its minimum
+    double lo = 0.0, dlo = d0;
     for (int k = 0; k < 12 && dphi < 0.0; ++k) {
+      if (k > 0 && dphi >= 0.1 * d0) return alpha;
+      double next = alpha + (alpha - lo) * dphi / (dlo - dphi);
+      if (!(next >= 1.25 * alpha)) next = 1.25 * alpha;
+      if (!(next <= 4.0 * alpha)) next = 4.0 * alpha;
       lo = alpha;
       dlo = dphi;
-      alpha *= 4.0;
-      line_values(u, Pv, alpha, phi, dphi);
+      alpha = next;
+      at(alpha);
     }
     if (dphi < 0.0) return alpha;
     const double next = lo + (alpha - lo) * dlo / (dlo - dphi);    // secant root in (lo, alpha)
-    line_values(u, Pv, next, phi, dphi);
+    at(next);
     return dphi <= 0.0 ? next : lo;
   }
-  double phi0, slope0;
-  line_values(u, Pv, 0.0, phi0, slope0);
   for (int k = 0; k < 60; ++k) {
     if (dphi <= 0.0 || phi <= phi0 + 1e-4 * alpha * d0) return alpha;
     double next = alpha * d0 / (d0 - dphi);    // root of the secant of dPhi on [0, alpha]
     if (!(next > 0.05 * alpha)) next = 0.05 * alpha;
     if (!(next < 0.95 * alpha)) next = 0.95 * alpha;
     alpha = next;
-    line_values(u, Pv, alpha, phi, dphi);
+    at(alpha);
   }
   return 0.0;
 }

@@ -22,7 +22,8 @@
      void sum(double *data, int count)                       a sum over the ranks
      template <class F> void with_form(const F &f)          f(FormTag, PowTag) of the pair style
      template <class Comm> ImplicitStats solve(ImplicitPair *, int npairs, int nall,
-                                               const double *mdt, double *u, Comm &comm)
+                                               const double *mdt, double *u,
+                                               const double *start, Comm &comm)
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_STABLE_STEP_H
@@ -39,6 +40,7 @@ template <class Exec> struct StableStepArrays {
   typename Exec::Vec vstar, usol;     // per atom x 3: v*, the solve's unknowns
   typename Exec::Vec mdt;             // per owned atom x 3: m / dt per degree of freedom (0: held)
   typename Exec::Vec fimpl;           // per atom x 3: the pair forces of the step
+  typename Exec::Vec start;           // per owned atom x 3: the solve's start (last step's forces)
   typename Exec::Vec vimpl;           // per atom x 6: the pair virial, where per-atom is asked for
   typename Exec::IVec pair_offset;    // per list atom: its first pair
   typename Exec::template Array<ImplicitPair> pairs;
@@ -49,6 +51,7 @@ struct StableStepRequest {
   int nlocal, nall, inum;
   double dt;
   bool newton;
+  bool warm_start;    // the atoms are the last step's (no reneighbouring since), and so are fimpl
   bool virial_global;    // the global virial (StableStepResult::virial; otherwise left at 0)
   bool virial_atom;      // per-atom virial (vimpl)
 };
@@ -151,6 +154,19 @@ StableStepResult stable_step(const Exec &exec, const Atoms &atoms, Side &side,
           held_dof_start(held[i], d, m, dt, accel[4 * i + d], mdt[3 * i + d], usol[3 * i + d]);
       });
 
+  // the solve's start where the last step's pair forces are at hand: v = v* + dt f(n-1) / m, the
+  // explicit step of the last forces. Where the stiff pairs balance slowly changing loads, it
+  // starts the solve a Newton iteration closer than the last drift's velocities (v = v(n-1/2)).
+  double *start = nullptr;
+  if (req.warm_start) {
+    Exec::fit(arrays.start, 3 * static_cast<std::size_t>(nlocal));
+    start = Exec::data(arrays.start);
+    const double *const f_last = Exec::data(arrays.fimpl);
+    exec.for_each(
+        3 * nlocal,
+        SQUEEZE_LAMBDA(const int k) { start[k] = mdt[k] == 0.0 ? 0.0 : f_last[k] / mdt[k]; });
+  }
+
   // 2. the pairs; one rank: they take the owned atoms of their ghosts, and the solve has none
   const int *const owner_of = side.image_owners();
   const ImplicitPairInputs in{vstar, accel, owner_of, nlocal, req.newton, dt};
@@ -164,7 +180,7 @@ StableStepResult stable_step(const Exec &exec, const Atoms &atoms, Side &side,
   ImplicitPair *const pairs = Exec::data(arrays.pairs);
   StableStepResult result;
   StableStepComm<Side> comm{&side, req.newton, ghosts};
-  result.stats = side.solve(pairs, arrays.npairs, ghosts ? nall : nlocal, mdt, usol, comm);
+  result.stats = side.solve(pairs, arrays.npairs, ghosts ? nall : nlocal, mdt, usol, start, comm);
 
   // 4. the pair forces and their virial
   Exec::assign(arrays.fimpl, 3 * static_cast<std::size_t>(nall), 0.0);

@@ -21,7 +21,7 @@ struct SerialComm {
 
 // Lubrication forces (3 per sphere) of one implicit step at s.x, with s.v the velocity of the
 // last drift and the loads the other forces; stats of the solve in *st
-// (and the solved pairs in *pairs_out)
+// (and the solved pairs in *pairs_out); Newton's start from `start` where given (ImplicitSolver::solve)
 // The solver's input for that step: its pairs, m / dt per degree of freedom and u (the last
 // drift's velocities minus v*)
 struct ImplicitInput {
@@ -69,7 +69,8 @@ inline ImplicitInput implicit_input(const Spheres &s, double dt)
 inline std::vector<double> implicit_forces(const Spheres &s, double dt,
                                            const squeeze::ImplicitSettings &set,
                                            squeeze::ImplicitStats *st = nullptr,
-                                           std::vector<squeeze::ImplicitPair> *pairs_out = nullptr)
+                                           std::vector<squeeze::ImplicitPair> *pairs_out = nullptr,
+                                           const double *start = nullptr)
 {
   const int N = s.count();
   ImplicitInput in = implicit_input(s, dt);
@@ -79,7 +80,7 @@ inline std::vector<double> implicit_forces(const Spheres &s, double dt,
   squeeze::ImplicitWorkspace<squeeze::SerialExec> work;
   squeeze::ImplicitSolver<squeeze::SerialExec, SerialComm> solver(
       pairs.data(), static_cast<int>(pairs.size()), N, N, mdt.data(), comm, work);
-  const auto stats = solver.solve(u.data(), set);
+  const auto stats = solver.solve(u.data(), set, start);
   if (st) *st = stats;
   if (pairs_out) *pairs_out = pairs;
   std::vector<double> f(3 * N, 0.0);

@@ -216,6 +216,66 @@ TEST(ImplicitSolve, SplitStepsOnlyTheSoftPairsExplicitly)
   EXPECT_GT(mixed, 0);
 }
 
+TEST(ImplicitSolve, StartFromTheLastForcesKeepsTheStepAndTheSplit)
+{
+  // The stable mode starts Newton from the last step's pair forces, u = dt f / m. Whatever the
+  // start, the step is the same to the tolerance, and the explicit pairs keep the last drift's
+  // speed (the split reads u's last drift, not the start): their forces are the same bit for bit.
+  // From the solution's own forces (solved to 1e-12) no Newton iteration is left at 1e-10; from
+  // forces 1% off the solve takes fewer passes over the pairs than from the last drift.
+  for (double n : {0.5, 1.0, 1.5}) {
+    Spheres s = squeeze_test::make_cluster(0.1, 1.0, n, 0.5, 7);
+    s.form = octave_form(n);
+    s.gapcut = 0.6;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (auto &v : s.v) v = 0.1 * U(rng);
+    const double dt = 1e-2;
+    ImplicitSettings set;
+    set.tol = 1e-12;
+    ImplicitStats solved, cold, exact, near;
+    const auto f = squeeze_test::implicit_forces(s, dt, set, &solved);
+    ASSERT_TRUE(solved.converged);
+    set.tol = 1e-10;
+    std::vector<squeeze::ImplicitPair> pairs_cold, pairs_near;
+    squeeze_test::implicit_forces(s, dt, set, &cold, &pairs_cold);
+    const int N = s.count();
+    std::vector<double> start(3 * N), start_near(3 * N);
+    for (int i = 0; i < N; i++)
+      for (int c = 0; c < 3; c++) {
+        start[3 * i + c] = dt * f[3 * i + c] / s.mass[i];
+        start_near[3 * i + c] = dt * f[3 * i + c] * (1.0 + 0.01 * U(rng)) / s.mass[i];
+      }
+    const auto f_exact = squeeze_test::implicit_forces(s, dt, set, &exact, nullptr, start.data());
+    const auto f_near =
+        squeeze_test::implicit_forces(s, dt, set, &near, &pairs_near, start_near.data());
+    ASSERT_TRUE(cold.converged && exact.converged && near.converged);
+    double fscale = 0, diff_exact = 0, diff_near = 0;
+    for (int k = 0; k < 3 * N; k++) {
+      fscale = std::fmax(fscale, std::fabs(f[k]));
+      diff_exact = std::fmax(diff_exact, std::fabs(f_exact[k] - f[k]));
+      diff_near = std::fmax(diff_near, std::fabs(f_near[k] - f[k]));
+    }
+    EXPECT_LE(diff_exact, 1e-8 * fscale) << "n=" << n;
+    EXPECT_LE(diff_near, 1e-8 * fscale) << "n=" << n;
+    int explicit_pairs = 0;
+    ASSERT_EQ(pairs_near.size(), pairs_cold.size());
+    for (std::size_t k = 0; k < pairs_cold.size(); k++) {
+      EXPECT_EQ(pairs_near[k].coupled, pairs_cold[k].coupled) << k;
+      if (pairs_cold[k].coupled) continue;
+      ++explicit_pairs;
+      EXPECT_EQ(pairs_near[k].force, pairs_cold[k].force) << k;
+    }
+    EXPECT_GT(explicit_pairs, 0) << "n=" << n;
+    EXPECT_GT(cold.newton, 0);
+    EXPECT_EQ(exact.newton, 0) << "n=" << n << " residual " << exact.residual;
+    EXPECT_LT(near.passes, cold.passes) << "n=" << n;
+    std::printf("cluster n=%.1f dt=%g: newton (passes) from the last drift %d (%d), from the "
+                "forces %d, from 1%% off %d (%d)\n",
+                n, dt, cold.newton, cold.passes, exact.newton, near.newton, near.passes);
+  }
+}
+
 TEST(ImplicitSolve, HeldSphereIsNotMovedAndGuardKeepsTheGap)
 {
   // a sphere driven hard onto a held one at a huge step: held stays at rest (u = 0), the gap

@@ -85,14 +85,14 @@ template <bool HOST> struct InOrderSolve {
 };
 template <> struct InOrderSolve<true> {
   template <class Comm>
-  static squeeze::ImplicitStats run(Comm &comm, squeeze::ImplicitPair *pairs, int npairs,
-                                    int nlocal, int nall, const double *mdt, double *u,
-                                    squeeze::ImplicitWorkspace<squeeze::SerialExec> &work,
-                                    const squeeze::ImplicitSettings &set)
+  static squeeze::ImplicitStats
+  run(Comm &comm, squeeze::ImplicitPair *pairs, int npairs, int nlocal, int nall, const double *mdt,
+      double *u, const double *start, squeeze::ImplicitWorkspace<squeeze::SerialExec> &work,
+      const squeeze::ImplicitSettings &set)
   {
     squeeze::ImplicitSolver<squeeze::SerialExec, Comm> solver(pairs, npairs, nlocal, nall, mdt,
                                                               comm, work);
-    return solver.solve(u, set);
+    return solver.solve(u, set, start);
   }
 };
 }    // namespace
@@ -125,17 +125,17 @@ template <class DeviceType> struct FixSqueezeStableKokkos<DeviceType>::DeviceSid
   }
   template <class Comm>
   squeeze::ImplicitStats solve(squeeze::ImplicitPair *pairs, int npairs, int nall,
-                               const double *mdt, double *u, Comm &comm)
+                               const double *mdt, double *u, const double *start, Comm &comm)
   {
     const int nlocal = fix->atom->nlocal;
     in_order = fix->solve_in_order(npairs);
     const squeeze::ImplicitSettings set = fix->pair->stable_settings();
     if (in_order)
       return InOrderSolve<host_memory<DeviceType>>::run(comm, pairs, npairs, nlocal, nall, mdt, u,
-                                                        fix->h_iwork, set);
+                                                        start, fix->h_iwork, set);
     squeeze::ImplicitSolver<Exec, Comm> solver(pairs, npairs, nlocal, nall, mdt, comm,
                                                fix->d_iwork);
-    return solver.solve(u, set);
+    return solver.solve(u, set, start);
   }
 };
 
@@ -163,6 +163,7 @@ template <class DeviceType> void FixSqueezeStableKokkos<DeviceType>::stable_step
       squeeze::stable_step(Exec(), kp->device_atoms(), side, d_arrays, step_request(vreq));
   atomKK->modified(execution_space, F_MASK);
   record_solve(result.stats);
+  keep_forces_step();
 
   // the per-atom virial to the host arrays that compute stress/atom reads (the kk compute()
   // synced its own to them)
