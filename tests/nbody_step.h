@@ -108,10 +108,19 @@ struct VerletImplicit {
   {
     f = forces();
   }
+  std::vector<double> lubrication;    // the last step's lubrication forces: the next start
   std::vector<double> forces()
   {
     squeeze::ImplicitStats st;
-    auto out = implicit_forces(s, dt, set, &st);
+    // Newton starts from the last step's lubrication forces, as the stable mode's step does
+    // (squeeze_stable_step.h): u = dt f / m
+    std::vector<double> start;
+    for (std::size_t k = 0; k < lubrication.size(); k++) {
+      const int i = static_cast<int>(k / 3);
+      start.push_back(s.held[i] ? 0.0 : dt * lubrication[k] / s.mass[i]);
+    }
+    auto out = implicit_forces(s, dt, set, &st, nullptr, start.empty() ? nullptr : start.data());
+    lubrication = out;
     newton += st.newton;
     cg += st.cg;
     ++solves;
