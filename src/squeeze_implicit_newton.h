@@ -672,15 +672,19 @@ inline int ImplicitSolver<Exec, Comm>::newton_direction(double eta, int max_cg)
 // The step along p from u, where the gradient is `at`; u moves, and the gradient at the new u is
 // returned. Phi is convex along the line, so its derivative tells on which side of the minimum
 // a point lies. The Newton step u + p is tried first, with the gradient there, which the next
-// iteration needs anyway: it is taken where Phi still descends there but has flattened (|dPhi|
-// at most 0.1 of its start: the strong Wolfe condition; Phi fell), or where it passed the
-// minimum and fell enough (Armijo). CG's step on a quadratic Phi ends at the minimum, so the
-// full step is the rule and costs no pass over the pairs of its own. Otherwise a line search
-// from u + p: where Phi is still steep, the step is stretched (x4) while it descends (the Newton
-// matrix overestimates dF/dV of a pair whose speed crosses zero for n < 1, and its steps are
-// then short); where the step passed the minimum, secant steps on dPhi/dalpha go back. The
-// derivative, a sum without cancellation, still decides where rounding hides Phi's decrease
-// near the solution.
+// iteration needs anyway. It is taken where Phi still descends there (Phi fell all the way),
+// unless it has hardly flattened (dPhi above FULL_STEP_SLOPE of its start: a step far too short),
+// and where it passed the minimum but fell enough (Armijo). CG's step on a quadratic Phi ends
+// at the minimum, so the full step is the rule and costs no pass over the pairs of its own.
+// Taking short steps as they come costs fewer passes than stretching them: for n < 1 the Newton
+// matrix overestimates dF/dV of a pair whose speed crosses zero, and a line search to the
+// minimum along p (two passes or more) bought less than the next Newton iteration does
+// (bench/lub-shear-bench.sh: 6% less wall time at n = 0.5, the same elsewhere). Otherwise a line
+// search from u + p: a step far too short is stretched while Phi descends; where the step
+// passed the minimum, secant steps on dPhi/dalpha go back. The derivative, a sum without
+// cancellation, still decides where rounding hides Phi's decrease near the solution.
+constexpr double FULL_STEP_SLOPE = 0.9;
+
 template <class Exec, class Comm>
 inline typename ImplicitSolver<Exec, Comm>::GradientAt
 ImplicitSolver<Exec, Comm>::newton_step(double *u, const GradientAt &at)
@@ -695,7 +699,7 @@ ImplicitSolver<Exec, Comm>::newton_step(double *u, const GradientAt &at)
   if (!(d0 < 0.0)) return at;    // no descent: u stays (the caller's Newton iterations end)
   move_along_p(u, 1.0);
   const GradientAt full = gradient(u, Pv);
-  const bool taken = full.slope < 0.0 ? full.slope >= 0.1 * d0
+  const bool taken = full.slope < 0.0 ? full.slope >= FULL_STEP_SLOPE * d0
                                       : full.slope == 0.0 || full.phi <= at.phi + 1e-4 * d0;
   if (taken) return full;
   // the line search, from u + p (the pairs' speeds are there): alpha along p from the old u
@@ -773,7 +777,7 @@ inline double ImplicitSolver<Exec, Comm>::line_search(const double *u, double ph
     // full step), 1.25x to 4x the step, until Phi has flattened or passed its minimum
     double lo = 0.0, dlo = d0;
     for (int k = 0; k < 12 && dphi < 0.0; ++k) {
-      if (k > 0 && dphi >= 0.1 * d0) return alpha;
+      if (k > 0 && dphi >= FULL_STEP_SLOPE * d0) return alpha;
       double next = alpha + (alpha - lo) * dphi / (dlo - dphi);
       if (!(next >= 1.25 * alpha)) next = 1.25 * alpha;
       if (!(next <= 4.0 * alpha)) next = 4.0 * alpha;
