@@ -4,8 +4,9 @@
 
    Header-only and free of LAMMPS, like squeeze_core.h; the pair style supplies the pairs, the
    masses and the communication (Comm below), the core tests a serial Comm. The pairs' dampers
-   and the gap guard: squeeze_damper.h; the split: squeeze_implicit_split.h; Newton, PCG and the
-   line search: squeeze_implicit_newton.h; the serial loops: squeeze_exec.h.
+   and the gap guard: squeeze_damper.h; the split: squeeze_implicit_split.h; Newton and the line
+   search: squeeze_implicit_newton.h; the Newton systems' preconditioned CG:
+   squeeze_implicit_cg.h; the serial loops: squeeze_exec.h.
 
    Step. With every force but lubrication known, v* is the velocity of the next drift that those
    forces alone give (velocity Verlet: v* = v(n-1/2) + dt f_other / m). Geometry is frozen at the
@@ -149,7 +150,8 @@ template <class Exec, class Comm> class ImplicitSolver {
   void pack_pair_data();
   void find_coupled_atoms(double *u);
 
-  // Newton, PCG and the line search over the coupled pairs (squeeze_implicit_newton.h)
+  // Newton, PCG and the line search over the coupled pairs (squeeze_implicit_newton.h,
+  // squeeze_implicit_cg.h)
   void solve_coupled(double *u, const ImplicitSettings &set, ImplicitStats &st);
   void newton_rounds(double *u, const ImplicitSettings &set, ImplicitStats &st);
   struct GradientAt {
@@ -263,6 +265,7 @@ template <class Exec, class Comm> class ImplicitSolver {
 }    // namespace squeeze
 
 #include "squeeze_implicit_split.h"
+#include "squeeze_implicit_cg.h"
 #include "squeeze_implicit_newton.h"
 
 #endif
