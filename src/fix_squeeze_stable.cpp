@@ -153,12 +153,12 @@ struct FixSqueezeStable::HostSide {
   {
     squeeze::with_form(fix->pair->form_kind(), fix->pair->power_kind(), f);
   }
-  template <class Comm>
-  squeeze::ImplicitStats solve(squeeze::ImplicitPair *pairs, int npairs, int nall,
+  template <class Exec, class Comm>
+  squeeze::ImplicitStats solve(const Exec &exec, squeeze::ImplicitPair *pairs, int npairs, int nall,
                                const double *mdt, double *u, const double *start, Comm &comm) const
   {
-    squeeze::ImplicitSolver<squeeze::SerialExec, Comm> solver(pairs, npairs, fix->atom->nlocal,
-                                                              nall, mdt, comm, fix->iwork);
+    squeeze::ImplicitSolver<Exec, Comm> solver(pairs, npairs, fix->atom->nlocal, nall, mdt, comm,
+                                               fix->iwork, exec);
     return solver.solve(u, fix->pair->stable_settings(), start);
   }
 };
@@ -171,8 +171,10 @@ void FixSqueezeStable::stable_step(int vflag)
   find_held_atoms();
   const VirialRequest vreq = virial_request(vflag);
   HostSide side{this};
-  const squeeze::StableStepResult result = squeeze::stable_step(
-      squeeze::SerialExec(), pair->host_atoms(), side, arrays, step_request(vreq));
+  const squeeze::StableStepRequest req = step_request(vreq);
+  const squeeze::StableStepResult result = fma_loops
+      ? squeeze::stable_step(squeeze::SerialExecFma(), pair->host_atoms(), side, arrays, req)
+      : squeeze::stable_step(squeeze::SerialExec(), pair->host_atoms(), side, arrays, req);
   record_solve(result.stats);
   keep_forces_step();
   add_virial(vreq, result.virial, arrays.vimpl.data());

@@ -120,6 +120,7 @@ class FixSqueezeStable : public Fix {
   squeeze_exchange::GhostExchange ghosts;
   squeeze::StableStepArrays<squeeze::SerialExec> arrays;
   squeeze::ImplicitWorkspace<squeeze::SerialExec> iwork;
+  const bool fma_loops = squeeze::host_has_fma();    // the solver's passes for AVX2 with FMA
   struct HostSide;    // the driver's view of this fix (squeeze_stable_step.h)
 };
 

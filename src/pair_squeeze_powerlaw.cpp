@@ -224,9 +224,8 @@ SQUEEZE_EVAL_LOOP void PairSqueezePowerlaw::eval_loop()
     }
   };
   // shares: counted by compute() where vreg auto is used
-  Partners partners{this,          atom->x,    atom->v, atom->f, atom->radius,
-                    shares.data(), atom->type, nullptr, nullptr, 0,
-                    atom->nlocal,  update->dt};
+  Partners partners{this,       atom->x, atom->v, atom->f, atom->radius, shares.data(),
+                    atom->type, nullptr, nullptr, 0,       atom->nlocal, update->dt};
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
@@ -679,7 +678,7 @@ double PairSqueezePowerlaw::init_one(int i, int j)
   p.gapcut = gapcut[i][j];
   p.smin = smin_in[i][j] >= 0.0 ? smin_in[i][j] : SMIN_DEFAULT_FRACTION * gapcut[i][j];
   // vreg: as given, or auto (the default for n < 1: see squeeze::pair_force), or 0 (n >= 1)
-  p.vreg = vreg_in[i][j] >= 0.0 ? vreg_in[i][j] : 0.0;
+  p.set_vreg(vreg_in[i][j] >= 0.0 ? vreg_in[i][j] : 0.0);
   p.vreg_auto = (vreg_in[i][j] == VREG_AUTO || (vreg_in[i][j] == VREG_DEFAULT && p.n < 1.0)) ? 1
                                                                                              : 0;
   switch (static_cast<FilmMode>(film_mode[i][j])) {

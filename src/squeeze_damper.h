@@ -34,14 +34,20 @@ struct DamperLaw {
   double lin = 0.0;     // A vreg^(n-1): slope of the linear law
 };
 
-SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg)
+// vreg_power = vreg^(n-1), the same for every pair of a type pair (PairParams::vreg_power)
+SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg, double vreg_power)
 {
   DamperLaw L;
   L.A = A;
   L.n = n;
   L.vreg = vreg;
-  if (vreg > 0.0) L.lin = A * std::pow(vreg, n - 1.0);
+  if (vreg > 0.0) L.lin = A * vreg_power;
   return L;
+}
+
+SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg)
+{
+  return damper_law(A, n, vreg, vreg > 0.0 ? std::pow(vreg, n - 1.0) : 0.0);
 }
 
 // s^n with the flow indices a scene is likely to use done without std::pow
@@ -85,12 +91,28 @@ SQUEEZE_FUNCTION double damper_potential(const DamperLaw &L, double V)
   return L.A * damper_pow(s, L.n) * s / (L.n + 1.0) + damper_offset(L);
 }
 
-// D(V) from F = damper_force(L, V), without a second power: |F| |V| / (n+1) + offset above vreg
+// D(V) from F = damper_force(L, V), without a second power: |F| |V| / (n+1) + offset above vreg,
+// with one division (the solver's passes take it for every pair)
 SQUEEZE_FUNCTION double damper_potential_from_force(const DamperLaw &L, double V, double F)
 {
   const double s = std::fabs(V);
   if (s < L.vreg) return 0.5 * L.lin * s * s;
-  return std::fabs(F) * s / (L.n + 1.0) + damper_offset(L);
+  const double offset_times_n1 = L.vreg > 0.0 ? 0.5 * (L.n - 1.0) * L.lin * L.vreg * L.vreg : 0.0;
+  return (std::fabs(F) * s + offset_times_n1) / (L.n + 1.0);
+}
+
+// F / V and dF/dV at V != 0 from F = damper_force(L, V), without a second power: the two slopes
+// the Newton matrix takes (the linear law's below vreg), with one division
+struct DamperSlopes {
+  double secant, tangent;
+};
+
+SQUEEZE_FUNCTION DamperSlopes damper_slopes_from_force(const DamperLaw &L, double V, double F)
+{
+  const double s = std::fabs(V);
+  if (s < L.vreg) return {L.lin, L.lin};
+  const double secant = std::fabs(F) / s;
+  return {secant, L.n * secant};
 }
 
 /* ----------------------------------------------------------------------
@@ -155,7 +177,8 @@ SQUEEZE_FUNCTION double guard_potential(const ImplicitPair &p, double V)
 {
   if (!(p.v_max < INFINITY)) return 0.0;
   const double t = guard_force(p, V);
-  return (t * t - p.lambda * p.lambda) / (2.0 * p.rho());
+  // most guards are idle (t = lambda = 0): no division for them
+  return t == p.lambda ? 0.0 : (t * t - p.lambda * p.lambda) / (2.0 * p.rho());
 }
 
 // The stiffest damping that the stable mode takes for n < 1: below the speed at which the power

@@ -15,7 +15,28 @@
 #include <cstddef>
 #include <vector>
 
+/* Where a build targets plain x86-64 (LAMMPS's default flags: SSE2 only), the host loops are
+   compiled twice: as the build asks, and for AVX2 with FMA, which contracts their multiply-adds
+   (the pair loop: about 10% of the pair time, bench/pair-bench.sh; the stable mode's passes:
+   SerialExecFma below). host_has_fma() picks one at run time, as glibc's libm does for its own
+   functions. Results differ only in rounding. */
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__FMA__) && \
+    !defined(__CUDACC__) && !defined(__HIPCC__) && !defined(SYCL_LANGUAGE_VERSION)
+#define SQUEEZE_FMA_CLONE 1
+#define SQUEEZE_TARGET_FMA __attribute__((target("avx2,fma")))
+#endif
+
 namespace squeeze {
+
+// whether this CPU runs the loops compiled for AVX2 with FMA (SQUEEZE_FMA_CLONE)
+inline bool host_has_fma()
+{
+#ifdef SQUEEZE_FMA_CLONE
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  return false;
+#endif
+}
 
 // K sums of one reduction. Kokkos reduces a lambda's value through += (Kokkos 3: also on
 // volatile operands) and starts from the default constructor.
@@ -52,6 +73,7 @@ template <int K> struct Sums {
 // atoms' entries: the same sums, added in the same order (pair order, as the lists are sorted),
 // without the lists over every pair that the split would otherwise build for its two gathers.
 struct SerialExec {
+  using Storage = SerialExec;    // the vectors' owner (ImplicitWorkspace, StableStepArrays)
   using Vec = std::vector<double>;
   using IVec = std::vector<int>;
   template <class T> using Array = std::vector<T>;
@@ -95,6 +117,24 @@ struct SerialExec {
   }
   // a term into another index's entry (in order: no atomic)
   SQUEEZE_FUNCTION static void add(double &a, double value) { a += value; }
+};
+
+// SerialExec whose loops, their bodies inlined, are compiled for AVX2 with FMA (where host_has_fma()
+// says the CPU runs them); the same vectors (Storage). Elsewhere the same as SerialExec.
+struct SerialExecFma : SerialExec {
+#ifdef SQUEEZE_FMA_CLONE
+  template <class F> SQUEEZE_TARGET_FMA SQUEEZE_FLATTEN void for_each(int n, const F &f) const
+  {
+    for (int k = 0; k < n; k++) f(k);
+  }
+  template <class S, class F>
+  SQUEEZE_TARGET_FMA SQUEEZE_FLATTEN void sum(int n, const F &f, S &s) const
+  {
+    S local = s;
+    for (int k = 0; k < n; k++) f(k, local);
+    s = local;
+  }
+#endif
 };
 
 #if defined(KOKKOS_LAMBDA)

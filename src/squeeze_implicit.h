@@ -69,7 +69,8 @@ template <class Exec, class Comm> class ImplicitSolver {
   using IVec = typename Exec::IVec;
 
   ImplicitSolver(ImplicitPair *pairs_, int npairs_, int nlocal_, int nall_, const double *mdt_,
-                 Comm &comm_, ImplicitWorkspace<Exec> &work, const Exec &exec_ = Exec()) :
+                 Comm &comm_, ImplicitWorkspace<typename Exec::Storage> &work,
+                 const Exec &exec_ = Exec()) :
       pairs(pairs_),
       npairs(npairs_), nlocal(nlocal_), nall(nall_), mdt(mdt_), comm(comm_), exec(exec_), g(work.g),
       p(work.p), r(work.r), z(work.z), d(work.d), q(work.q), block(work.block),
@@ -157,7 +158,11 @@ template <class Exec, class Comm> class ImplicitSolver {
   struct GradientAt {
     double residual, phi, slope;    // the relative residual, Phi, g . w (gradient's w)
   };
-  GradientAt gradient(const double *u, const double *w = nullptr);
+  // what the first gradient of a solve also sums: Phi(0)'s pair terms, the nonlinear dampers
+  struct StartTerms {
+    double phi_zero = 0.0, nonlinear = 0.0;
+  };
+  GradientAt gradient(const double *u, const double *w = nullptr, StartTerms *start = nullptr);
   GradientAt newton_step(double *u, const GradientAt &at);
   void move_along_p(double *u, double by);
   double product(const double *w, double *out);
@@ -258,6 +263,11 @@ template <class Exec, class Comm> class ImplicitSolver {
         s);
   }
 
+  // 1e-3 of the RMS approach speed (the split's sums: squares, number)
+  void set_speed_floor(const Sums<2> &speeds)
+  {
+    speed_floor = speeds.v[1] > 0.0 ? 1e-3 * std::sqrt(speeds.v[0] / speeds.v[1]) : 0.0;
+  }
   double speed_floor = 0.0;      // n < 1: the Newton matrix takes dF/dV at no lower speed (times
   double last_residual = 1.0;    // the relative residual of the last iterate)
 };

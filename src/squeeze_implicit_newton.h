@@ -45,57 +45,25 @@ inline void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitS
                                                       ImplicitStats &st)
 {
   const int *A = Exec::data(active);
-  // One pass for three things. The guess or zero (v = v*) for the coupled atoms, whichever has
-  // the lower Phi. The speed scale of the scene: RMS over the pairs of the approach speeds that
-  // v* and u give. Whether Phi is quadratic (every coupled damper linear, n = 1; the guard is
-  // piecewise quadratic): the Newton system is Phi's own, and one CG solve to the tolerance
-  // ends the solve, where inexact Newton steps (CG to sqrt of the residual) would each pay a
-  // gradient and a line search more.
-  bool quadratic = false;
-  {
-    ++passes;
-    const ImplicitPair *P = pairs;
-    const double *m = mdt, *X = Exec::data(gext);
-    // Phi(guess), Phi(0), speeds^2 with the guess and with zero, speeds, nonlinear dampers
-    Sums<6> sp;
-    Sums<1> sd;
-    exec.sum(
-        nactive,
-        SQUEEZE_LAMBDA(const int t, Sums<6> &acc) {
-          const ImplicitPair &qq = P[A[t]];
-          const double V = qq.vstar + pair_approach(qq, u), V0 = qq.vstar;
-          const double F = damper_force(qq.law, V), F0 = damper_force(qq.law, V0);
-          acc.v[0] +=
-              qq.weight() * (damper_potential_from_force(qq.law, V, F) + guard_potential(qq, V));
-          acc.v[1] +=
-              qq.weight() * (damper_potential_from_force(qq.law, V0, F0) + guard_potential(qq, V0));
-          acc.v[2] += qq.weight() * (qq.vstar * qq.vstar + V * V);
-          acc.v[3] += qq.weight() * (qq.vstar * qq.vstar + V0 * V0);
-          acc.v[4] += 2.0 * qq.weight();
-          if (qq.law.n != 1.0) acc.v[5] += 1.0;
-        },
-        sp);
-    dofs_sum(
-        SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
-          if (m[k] != 0.0) acc.v[0] += (0.5 * m[k] * u[k] + X[k]) * u[k];
-        },
-        sd);
-    sp.v[0] += sd.v[0];
-    comm.sum(sp.v, 6);
-    const bool zero = sp.v[1] < sp.v[0];
-    if (zero)
-      atoms_for_each(
-          true, SQUEEZE_LAMBDA(const int a) {
-            for (int c = 0; c < 3; c++) u[3 * a + c] = 0.0;
-          });
-    const double speeds2 = zero ? sp.v[3] : sp.v[2];
-    speed_floor = sp.v[4] > 0.0 ? 1e-3 * std::sqrt(speeds2 / sp.v[4]) : 0.0;
-    last_residual = 1.0;
-    quadratic = sp.v[5] == 0.0;
+  // The first gradient, at the guess, also gives Phi(0) (v = v*): Newton starts from whichever
+  // has the lower Phi. It also tells whether Phi is quadratic (every coupled damper linear,
+  // n = 1; the guard is piecewise quadratic): the Newton system is Phi's own, and one CG solve
+  // to the tolerance ends the solve, where inexact Newton steps (CG to sqrt of the residual)
+  // would each pay a gradient and a line search more.
+  last_residual = 1.0;
+  StartTerms start;
+  GradientAt at = gradient(u, nullptr, &start);
+  const bool quadratic = start.nonlinear == 0.0;
+  if (start.phi_zero < at.phi) {
+    atoms_for_each(
+        true, SQUEEZE_LAMBDA(const int a) {
+          for (int c = 0; c < 3; c++) u[3 * a + c] = 0.0;
+        });
+    at = gradient(u);
   }
   for (int round = 0; round <= set.max_guard; ++round) {
     st.guard_rounds = round;
-    GradientAt at = gradient(u);
+    if (round > 0) at = gradient(u);
     for (int it = 0; it < set.max_newton; ++it) {
       st.residual = last_residual = at.residual;
       if (st.residual <= set.tol) break;
@@ -137,7 +105,7 @@ inline void ImplicitSolver<Exec, Comm>::newton_rounds(double *u, const ImplicitS
 // and g . w where w is given (with ghosts)
 template <class Exec, class Comm>
 inline typename ImplicitSolver<Exec, Comm>::GradientAt
-ImplicitSolver<Exec, Comm>::gradient(const double *u, const double *w)
+ImplicitSolver<Exec, Comm>::gradient(const double *u, const double *w, StartTerms *start)
 {
   ++passes;
   double *G = Exec::data(g);
@@ -154,24 +122,35 @@ ImplicitSolver<Exec, Comm>::gradient(const double *u, const double *w)
   const bool far = last_residual > 0.3;
   const int *A = Exec::data(active);
   double *H = Exec::data(hot), *T = Exec::data(pair_vec);
-  Sums<1> pair_phi;
+  const bool at_start = start != nullptr;
+  Sums<3> pair_phi;    // Phi's pair terms; at_start: those of Phi(0), the nonlinear dampers
   exec.sum(
       nactive,
-      SQUEEZE_LAMBDA(const int t, Sums<1> &acc) {
+      SQUEEZE_LAMBDA(const int t, Sums<3> &acc) {
         ImplicitPair &q = P[A[t]];
         const double V = q.vstar + pair_approach(q, u);
         q.speed = V;
         const double F = damper_force(q.law, V);
         q.force = F + guard_force(q, V);
         acc.v[0] += q.weight() * (damper_potential_from_force(q.law, V, F) + guard_potential(q, V));
-        const double Vm = std::fabs(V) < floor_now ? floor_now : std::fabs(V);
+        if (at_start) {
+          const double V0 = q.vstar;
+          acc.v[1] += q.weight() *
+              (damper_potential_from_force(q.law, V0, damper_force(q.law, V0)) +
+               guard_potential(q, V0));
+          if (q.law.n != 1.0) acc.v[2] += 1.0;
+        }
         double slope;
         if (q.law.n < 1.0) {
           // the secant also for a pair whose speed changed sign since the last iterate
           const bool secant = far || !(V * q.last_speed > 0.0);
-          slope = secant ? damper_force(q.law, Vm) / Vm : damper_slope(q.law, Vm);
+          const bool floored = std::fabs(V) < floor_now;
+          const double Vm = floored ? floor_now : V;
+          const DamperSlopes k =
+              damper_slopes_from_force(q.law, Vm, floored ? damper_force(q.law, Vm) : F);
+          slope = secant ? k.secant : k.tangent;
         } else {
-          slope = damper_slope(q.law, V);
+          slope = V != 0.0 ? damper_slopes_from_force(q.law, V, F).tangent : damper_slope(q.law, V);
         }
         q.last_speed = V;
         if (!(slope <= q.k_cap())) slope = q.k_cap();
@@ -217,6 +196,11 @@ ImplicitSolver<Exec, Comm>::gradient(const double *u, const double *w)
       sums);
   sums.v[3] += pair_phi.v[0];
   comm.sum(sums.v, 5);
+  if (at_start) {
+    comm.sum(pair_phi.v + 1, 2);
+    start->phi_zero = pair_phi.v[1];
+    start->nonlinear = pair_phi.v[2];
+  }
   // the other atoms: g = 0, m u / dt = -X, pair forces X
   sums.v[1] += uncoupled_sq;
   sums.v[2] += uncoupled_sq;

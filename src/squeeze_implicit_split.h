@@ -85,18 +85,25 @@ inline void ImplicitSolver<Exec, Comm>::partition(const double *u, bool stiff_on
   Exec::fit(active, static_cast<std::size_t>(npairs));    // every entry set below
   int *A = Exec::data(active);
   Sums<2> counts;    // pairs and coupled pairs (weighted)
+  // the speed scale of the scene for the Newton matrix's floor (speed_floor): RMS over the pairs
+  // of the approach speeds that v* and the last drift give
+  Sums<2> speeds;    // their squares, their number
   if (!stiff_only) {
     exec.sum(
         npairs,
         SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
-          P[k].coupled = 1;
-          P[k].pinned = 0;
+          ImplicitPair &q = P[k];
+          q.coupled = 1;
+          q.pinned = 0;
           A[k] = k;
-          acc.v[0] += P[k].weight();
+          const double V = q.vstar + pair_approach(q, u);
+          acc.v[0] += q.weight() * (q.vstar * q.vstar + V * V);
+          acc.v[1] += 2.0 * q.weight();
         },
-        counts);
-    comm.sum(counts.v, 1);
-    pair_counts[0] = pair_counts[1] = counts.v[0];
+        speeds);
+    comm.sum(speeds.v, 2);
+    set_speed_floor(speeds);
+    pair_counts[0] = pair_counts[1] = 0.5 * speeds.v[1];
     Exec::assign(gext, 3 * static_cast<std::size_t>(nall), 0.0);
     nactive = npairs;
     build_incidence(true);
@@ -113,8 +120,9 @@ inline void ImplicitSolver<Exec, Comm>::partition(const double *u, bool stiff_on
     Exec::fit(levels, SPLIT_LEVELS * static_cast<std::size_t>(nall));
   double *Rt = Exec::data(pair_value), *Bu = Exec::data(share), *Lv = Exec::data(levels);
   const double *m = mdt;
-  exec.for_each(
-      npairs, SQUEEZE_LAMBDA(const int k) {
+  exec.sum(
+      npairs,
+      SQUEEZE_LAMBDA(const int k, Sums<2> &acc) {
         ImplicitPair &q = P[k];
         q.coupled = 1;
         q.pinned = 0;
@@ -122,7 +130,12 @@ inline void ImplicitSolver<Exec, Comm>::partition(const double *u, bool stiff_on
         const double V = q.vstar + pair_approach(q, u);
         q.speed = V;
         Rt[k] = explicit_rate(q.law, rate_speed(q.law, V, q.vstar));
-      });
+        acc.v[0] += q.weight() * (q.vstar * q.vstar + V * V);
+        acc.v[1] += 2.0 * q.weight();
+      },
+      speeds);
+  comm.sum(speeds.v, 2);
+  set_speed_floor(speeds);
   nactive = npairs;
   if (!Exec::in_order) build_incidence(false);
   exec.for_each(

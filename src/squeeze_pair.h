@@ -41,13 +41,22 @@ struct PairParams {
   double prefactor = 0.0;    // 2 pi K ((2n+1)/n)^n
   double n = 0.0;            // flow index
   double gapcut = 0.0;       // no force for surface gaps above this
-  double smin = 0.0;        // gaps below are evaluated at smin (the SMIN_FLOOR R floor applies too)
-  double vreg = 0.0;        // approach speeds below follow the linear law matched at vreg
-  int vreg_auto = 0;        // 1: linear law below the speed at which the pair would stop within
-                            // one step (the n < 1 default; see pair_force)
-  double film_abs = 0.0;    // film radius B = film_abs + film_rel * R
+  double smin = 0.0;    // gaps below are evaluated at smin (the SMIN_FLOOR R floor applies too)
+  double vreg = 0.0;    // approach speeds below follow the linear law matched at vreg
+  double vreg_power = 0.0;    // vreg^(n-1) (0 for vreg = 0): the linear law's slope per unit A,
+                              // which the stable mode's pair build would otherwise take per pair
+  int vreg_auto = 0;          // 1: linear law below the speed at which the pair would stop within
+                              // one step (the n < 1 default; see pair_force)
+  double film_abs = 0.0;      // film radius B = film_abs + film_rel * R
   double film_rel = 1.0;
   FilmForm form;    // f(n, c) evaluator for this n
+
+  // vreg with its power (n set first)
+  void set_vreg(double v)
+  {
+    vreg = v;
+    vreg_power = v > 0.0 ? std::pow(v, n - 1.0) : 0.0;
+  }
 };
 
 // f(n, c) for the form chosen at compile time. EXACT, the host-only reference evaluator, is a
@@ -108,10 +117,10 @@ SQUEEZE_FUNCTION void pair_film(const PairParams &p, double r, double radi, doub
 struct PairForceStage {
   const double *cell;    // f = estrin7(cell, t); nullptr: f is in scale already
   double t;
-  double scale;          // the force is scale x^n f, signed: > 0 repulsive (on approach)
-  double cap_speed;      // vreg auto: its magnitude is at most cap_speed / inv_stop_rate
+  double scale;            // the force is scale x^n f, signed: > 0 repulsive (on approach)
+  double cap_speed;        // vreg auto: its magnitude is at most cap_speed / inv_stop_rate
   double inv_stop_rate;    // (0: no cap), tested as F inv_stop_rate > cap_speed: no division
-  double x;              // the power's argument (geometric_terms) where pow_in_stage_2(P)
+  double x;                // the power's argument (geometric_terms) where pow_in_stage_2(P)
 };
 
 // Where stage 2 takes the power: not for ONE (no power) nor GENERAL (std::pow, for comparisons)
@@ -284,8 +293,7 @@ SQUEEZE_FUNCTION double pair_damper_coefficient(const PairParams &p, double r, d
   pair_film(p, r, radi, radj, geo);
   geo.vn = 0.0;
   const double f = pair_film_integral<KIND>(p.form, geo.c);
-  return squeeze_force<P>(p.prefactor, f, 1.0, 0.0, p.n, geo.B, geo.s0, geo.inv_s0,
-                          p.form.power);
+  return squeeze_force<P>(p.prefactor, f, 1.0, 0.0, p.n, geo.B, geo.s0, geo.inv_s0, p.form.power);
 }
 
 // Stable mode: the reduced mass that scales a pair's guard and Newton cap; a held atom (infinite
@@ -312,7 +320,7 @@ SQUEEZE_FUNCTION void implicit_pair(ImplicitPair &q, const PairParams &p, const 
   PairGeometry geo;
   const double A = pair_damper_coefficient<KIND, P>(p, r, radi, radj, geo);
   for (int d = 0; d < 3; d++) q.e[d] = del[d] * geo.rinv;
-  q.law = damper_law(A, p.n, p.vreg);
+  q.law = damper_law(A, p.n, p.vreg, p.vreg_power);
   q.vstar = 0.0;
   for (int d = 0; d < 3; d++) q.vstar -= (vstar_i[d] - vstar_j[d]) * q.e[d];
   implicit_pair_settings(q, geo.gap, geo.floor, mu, dt);

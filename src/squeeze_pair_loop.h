@@ -25,29 +25,10 @@
 #ifndef SQUEEZE_PAIR_LOOP_H
 #define SQUEEZE_PAIR_LOOP_H
 
+#include "squeeze_exec.h"
 #include "squeeze_pair.h"
 
-/* Where a build targets plain x86-64 (LAMMPS's default flags: SSE2 only), the host styles compile
-   their loop twice: as the build asks, and for AVX2 with FMA, which contracts the polynomials'
-   multiply-adds (about 10% of the pair time: bench/pair-bench.sh). host_has_fma() picks one at
-   run time, as glibc's libm does for its own functions. Forces differ only in rounding. */
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(__FMA__) && \
-    !defined(__CUDACC__) && !defined(__HIPCC__) && !defined(SYCL_LANGUAGE_VERSION)
-#define SQUEEZE_FMA_CLONE 1
-#define SQUEEZE_TARGET_FMA __attribute__((target("avx2,fma")))
-#endif
-
 namespace squeeze {
-
-// whether this CPU runs the loops compiled for AVX2 with FMA (SQUEEZE_FMA_CLONE)
-inline bool host_has_fma()
-{
-#ifdef SQUEEZE_FMA_CLONE
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-#else
-  return false;
-#endif
-}
 
 // The parts of one pair that both loops below share
 namespace partner {
@@ -85,8 +66,7 @@ namespace partner {
 template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
   template <class Partners>
   SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners &partners, const double *xi,
-                                               const double *vi, double radi, int jnum,
-                                               double *sum)
+                                               const double *vi, double radi, int jnum, double *sum)
   {
     // local arrays, which no access through the atoms' pointers can alias; PairForceStage is
     // trivially constructible, so they cost nothing until written
@@ -128,8 +108,7 @@ template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
 template <FormKind KIND, PowKind P> struct PartnerLoop<KIND, P, 1> {
   template <class Partners>
   SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners &partners, const double *xi,
-                                               const double *vi, double radi, int jnum,
-                                               double *sum)
+                                               const double *vi, double radi, int jnum, double *sum)
   {
     for (int jj = 0; jj < jnum; jj++) {
       const int j = partners.j(jj);
@@ -151,11 +130,10 @@ template <FormKind KIND, PowKind P> struct PartnerLoop<KIND, P, 1> {
 // fi; every pair's force goes to partners.add(). Partners, xi and vi are taken by value: local
 // copies that no store of a force can alias, so that they stay in registers.
 template <FormKind KIND, PowKind P, int BLOCK, class Partners>
-SQUEEZE_FORCEINLINE_FUNCTION void partner_forces(const Partners partners, const double xi0,
-                                                 const double xi1, const double xi2,
-                                                 const double vi0, const double vi1,
-                                                 const double vi2, double radi, int jnum,
-                                                 double *fi)
+SQUEEZE_FORCEINLINE_FUNCTION void
+partner_forces(const Partners partners, const double xi0, const double xi1, const double xi2,
+               const double vi0, const double vi1, const double vi2, double radi, int jnum,
+               double *fi)
 {
   const double xi[3] = {xi0, xi1, xi2}, vi[3] = {vi0, vi1, vi2};
   double sum[3] = {0.0, 0.0, 0.0};

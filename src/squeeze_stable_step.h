@@ -21,9 +21,9 @@
      void restrict_exchange(const double *atom_flags)       the solver's restriction of them
      void sum(double *data, int count)                       a sum over the ranks
      template <class F> void with_form(const F &f)          f(FormTag, PowTag) of the pair style
-     template <class Comm> ImplicitStats solve(ImplicitPair *, int npairs, int nall,
-                                               const double *mdt, double *u,
-                                               const double *start, Comm &comm)
+     template <class Exec, class Comm> ImplicitStats solve(const Exec &, ImplicitPair *,
+                                               int npairs, int nall, const double *mdt,
+                                               double *u, const double *start, Comm &comm)
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_STABLE_STEP_H
@@ -84,8 +84,9 @@ struct StableStepResult {
 // The pairs of the list's atoms into arrays.pairs (step 2). In order, one pass into room for every
 // listed neighbour; in parallel, a count per atom, its prefix sum, then the pairs at their offsets.
 template <FormKind KIND, PowKind P, class Exec, class Atoms>
-void build_stable_pairs(const Exec &exec, const Atoms &atoms, StableStepArrays<Exec> &arrays,
-                        int inum, const ImplicitPairInputs &in)
+void build_stable_pairs(const Exec &exec, const Atoms &atoms,
+                        StableStepArrays<typename Exec::Storage> &arrays, int inum,
+                        const ImplicitPairInputs &in)
 {
   if (Exec::in_order) {
     int bound = 0;
@@ -120,7 +121,8 @@ void build_stable_pairs(const Exec &exec, const Atoms &atoms, StableStepArrays<E
 
 template <class Exec, class Atoms, class Side>
 StableStepResult stable_step(const Exec &exec, const Atoms &atoms, Side &side,
-                             StableStepArrays<Exec> &arrays, const StableStepRequest &req)
+                             StableStepArrays<typename Exec::Storage> &arrays,
+                             const StableStepRequest &req)
 {
   const int nlocal = req.nlocal, nall = req.nall;
   const double dt = req.dt;
@@ -180,7 +182,8 @@ StableStepResult stable_step(const Exec &exec, const Atoms &atoms, Side &side,
   ImplicitPair *const pairs = Exec::data(arrays.pairs);
   StableStepResult result;
   StableStepComm<Side> comm{&side, req.newton, ghosts};
-  result.stats = side.solve(pairs, arrays.npairs, ghosts ? nall : nlocal, mdt, usol, start, comm);
+  result.stats =
+      side.solve(exec, pairs, arrays.npairs, ghosts ? nall : nlocal, mdt, usol, start, comm);
 
   // 4. the pair forces and their virial
   Exec::assign(arrays.fimpl, 3 * static_cast<std::size_t>(nall), 0.0);

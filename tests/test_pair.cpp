@@ -25,7 +25,8 @@ struct Case {
 // Eq. (1) of Huang & Xu (2002) for two spheres at centre distance r: everything typed from the
 // paper, with std::pow and f by the reference quadrature. Returns the force on sphere i along
 // the unit vector from j to i (> 0 pushes i away from j).
-double eq1_force_on_i(const Case &k, double vreg = 0.0) {
+double eq1_force_on_i(const Case &k, double vreg = 0.0)
+{
   const double R = 1.0 / (1.0 / (2.0 * k.R1) + 1.0 / (2.0 * k.R2));
   const double s = k.r - k.R1 - k.R2;
   double s0 = s;
@@ -39,17 +40,18 @@ double eq1_force_on_i(const Case &k, double vreg = 0.0) {
   const double law = speed < vreg ? speed * std::pow(vreg, k.n - 1.0) : std::pow(speed, k.n);
   const double pre = k.n == 0.0 ? 1.0 : std::pow((2.0 * k.n + 1.0) / k.n, k.n);
   const double F = 2.0 * MY_PI * k.K * pre * law * std::pow(B, k.n + 3.0) /
-                   std::pow(s0, 2.0 * k.n + 1.0) * film_integral_reference(k.n, c);
+      std::pow(s0, 2.0 * k.n + 1.0) * film_integral_reference(k.n, c);
   return V > 0 ? F : -F;
 }
 
-PairParams params_for(const Case &k, const FilmForm &form, double vreg = 0.0) {
+PairParams params_for(const Case &k, const FilmForm &form, double vreg = 0.0)
+{
   PairParams p;
   p.n = k.n;
   p.prefactor = force_prefactor(k.K, k.n);
   p.gapcut = 10.0;
   p.smin = k.smin;
-  p.vreg = vreg;
+  p.set_vreg(vreg);
   p.film_abs = k.mode == FilmMode::RADIUS ? k.film : 0.0;
   p.film_rel = k.mode == FilmMode::IMMERSED ? 1.0 : (k.mode == FilmMode::RATIO ? k.film : 0.0);
   p.form = form;
@@ -57,7 +59,8 @@ PairParams params_for(const Case &k, const FilmForm &form, double vreg = 0.0) {
 }
 
 // force on i along del / r, from pair_fpair along a line of centres that is not an axis
-double pair_force_on_i(const Case &k, const PairParams &p, double tangential = 0.7) {
+double pair_force_on_i(const Case &k, const PairParams &p, double tangential = 0.7)
+{
   const double dir[3] = {0.48, -0.6, 0.64};    // unit vector
   double del[3], dv[3];
   for (int d = 0; d < 3; ++d) {
@@ -78,7 +81,8 @@ double pair_force_on_i(const Case &k, const PairParams &p, double tangential = 0
 
 }    // namespace
 
-TEST(Pair, MatchesEquationOneTypedOut) {
+TEST(Pair, MatchesEquationOneTypedOut)
+{
   const FilmForm exact = make_exact_form(0.0).form;
   const Case cases[] = {
       // unequal radii, immersed film, approaching and separating
@@ -113,7 +117,8 @@ TEST(Pair, MatchesEquationOneTypedOut) {
   }
 }
 
-TEST(Pair, LowSpeedLawAndRestAndSymmetry) {
+TEST(Pair, LowSpeedLawAndRestAndSymmetry)
+{
   const FilmForm exact = make_exact_form(0.5).form;
   Case k{1.0, 2.0, 3.02, 0.5, 1.0, 0.0, -1e-4, FilmMode::IMMERSED, 0.0};
   const PairParams p = params_for(k, exact, 1e-2);
@@ -129,7 +134,8 @@ TEST(Pair, LowSpeedLawAndRestAndSymmetry) {
   EXPECT_EQ(fij, fji);
 }
 
-TEST(Pair, OctaveKernelAgreesWithTheTypedOutForce) {
+TEST(Pair, OctaveKernelAgreesWithTheTypedOutForce)
+{
   // the kernel path the styles run (OCTAVE table), at gaps from c = 15 to 1e9
   for (double n : {0.25, 1.0, 1.7}) {
     const auto store = squeeze_test::octave_form(n);
@@ -146,7 +152,8 @@ TEST(Pair, OctaveKernelAgreesWithTheTypedOutForce) {
 // against eq. (1) in logarithms, typed out here: speeds 1e-12 to 1e6, gaps from the 1e-9 R floor
 // to 0.5 R, micron spheres in SI units, and spheres of 1e140 whose x^n is below the double range
 // while the force is not (stage 2's logarithms)
-TEST(Pair, EveryPowerAgreesWithEquationOneInLogarithms) {
+TEST(Pair, EveryPowerAgreesWithEquationOneInLogarithms)
+{
   auto logs_force = [](const Case &k, double R, double s0) {
     const double V = std::fabs(k.vrel), c = R / s0;    // immersed: B = R
     const double pre = std::pow((2.0 * k.n + 1.0) / k.n, k.n);
@@ -169,8 +176,8 @@ TEST(Pair, EveryPowerAgreesWithEquationOneInLogarithms) {
     };
     for (double V : {1e-12, 1e-6, 0.3, 1e6})
       for (double gap_over_a : {0.0, 1e-9, 1e-5, 1e-2, 0.5}) {
-        one(1.0, gap_over_a, V, 1.3);               // reduced units
-        one(1e-6, 1e-6 * gap_over_a, V, 1e-3);     // micron spheres in water-like SI units
+        one(1.0, gap_over_a, V, 1.3);             // reduced units
+        one(1e-6, 1e-6 * gap_over_a, V, 1e-3);    // micron spheres in water-like SI units
       }
     // x^n = (V / (1e-9)^2 / 1e140)^n under 1e-308 for n = 2.2, the force about 1e-70
     if (n > 2.0) one(1e140, 0.0, 1e-30, 1.0);
@@ -182,7 +189,8 @@ TEST(Pair, EveryPowerAgreesWithEquationOneInLogarithms) {
   check(2.2, PowTag<PowKind::TABLE>());
 }
 
-TEST(Pair, DampingCoefficientAtRestForEveryN) {
+TEST(Pair, DampingCoefficientAtRestForEveryN)
+{
   // dF/dV at V = 0 against the slope of F = A V^n (linear below vreg) from one side
   const double A = 2.5;
   for (int k = 0; k <= 60; ++k) {

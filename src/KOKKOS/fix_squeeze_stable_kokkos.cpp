@@ -90,6 +90,11 @@ template <> struct InOrderSolve<true> {
       double *u, const double *start, squeeze::ImplicitWorkspace<squeeze::SerialExec> &work,
       const squeeze::ImplicitSettings &set)
   {
+    if (squeeze::host_has_fma()) {
+      squeeze::ImplicitSolver<squeeze::SerialExecFma, Comm> solver(pairs, npairs, nlocal, nall, mdt,
+                                                                   comm, work);
+      return solver.solve(u, set, start);
+    }
     squeeze::ImplicitSolver<squeeze::SerialExec, Comm> solver(pairs, npairs, nlocal, nall, mdt,
                                                               comm, work);
     return solver.solve(u, set, start);
@@ -123,8 +128,8 @@ template <class DeviceType> struct FixSqueezeStableKokkos<DeviceType>::DeviceSid
     // (form exact: refused by the pair style's init_style())
     squeeze::with_form<false>(fix->pair->form_kind(), fix->pair->power_kind(), f);
   }
-  template <class Comm>
-  squeeze::ImplicitStats solve(squeeze::ImplicitPair *pairs, int npairs, int nall,
+  template <class AnyExec, class Comm>
+  squeeze::ImplicitStats solve(const AnyExec &, squeeze::ImplicitPair *pairs, int npairs, int nall,
                                const double *mdt, double *u, const double *start, Comm &comm)
   {
     const int nlocal = fix->atom->nlocal;

@@ -24,6 +24,7 @@
 namespace squeeze {
 
 template <class DeviceType> struct KokkosExec {
+  using Storage = KokkosExec;
   using Space = typename DeviceType::execution_space;
   template <class T> struct Vector {
     Kokkos::View<T *, DeviceType> view;
