@@ -125,20 +125,20 @@ template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::build_
       });
   comm.reverse(Bl, 6);
   const double *m = mdt;
-  if (Exec::in_order) {
-    Exec::fit(block_raw, 6 * static_cast<std::size_t>(nlocal));
-    double *Br = Exec::data(block_raw);
-    atoms_for_each(
-        false, SQUEEZE_LAMBDA(const int i) {
+  const bool raw = Exec::in_order;
+  if (raw) Exec::fit(block_raw, 6 * static_cast<std::size_t>(nlocal));
+  double *Br = raw ? Exec::data(block_raw) : nullptr;
+  atoms_for_each(
+      false, SQUEEZE_LAMBDA(const int i) {
+        if (raw) {
           double M[3][3];
           mass_block(Bl + 6 * i, m + 3 * i, M);
           const double sym[6] = {M[0][0], M[1][1], M[2][2], M[0][1], M[0][2], M[1][2]};
           for (int c = 0; c < 6; c++) Br[6 * i + c] = sym[c];
           zero_held(Br + 6 * i, m + 3 * i);
-        });
-  }
-  atoms_for_each(
-      false, SQUEEZE_LAMBDA(const int i) { invert_block(Bl + 6 * i, m + 3 * i); });
+        }
+        invert_block(Bl + 6 * i, m + 3 * i);
+      });
 }
 
 // CG's vectors for the owned and ghost atoms, and the direction p = 0
@@ -150,6 +150,13 @@ template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::fit_cg
   Exec::fit(d, n3);
   Exec::fit(q, n3);
   Exec::assign(p, n3, 0.0);
+}
+
+// a . b of one atom's three components. A sum over the atoms adds one term per atom: a chain of
+// one addition's latency per atom (per component, the sums of CG's dot products waited three)
+SQUEEZE_FUNCTION double dot3(const double *a, const double *b)
+{
+  return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
 }
 
 // o = B a for a symmetric block B (xx yy zz xy xz yz)
@@ -303,7 +310,7 @@ inline double ImplicitSolver<Exec, Comm>::scale_by_blocks(const double *in, doub
   atoms_sum(
       SQUEEZE_LAMBDA(const int a, Sums<1> &acc) {
         block_times(Br + 6 * a, in + 3 * a, out + 3 * a);
-        for (int c = 0; c < 3; c++) acc.v[0] += in[3 * a + c] * out[3 * a + c];
+        acc.v[0] += dot3(in + 3 * a, out + 3 * a);
       },
       s);
   comm.sum(s.v, 1);
@@ -367,10 +374,10 @@ inline int ImplicitSolver<Exec, Comm>::newton_direction_sgs(double eta, int max_
       if (any_cross) cross_product(T, Et);
       sweep_lower(Q, any_cross ? Et : nullptr, Q);
       Sums<1> s;
-      dofs_sum(
-          SQUEEZE_LAMBDA(const int k, Sums<1> &acc) {
-            Q[k] += T[k];
-            acc.v[0] += D[k] * Q[k];
+      atoms_sum(
+          SQUEEZE_LAMBDA(const int a, Sums<1> &acc) {
+            for (int c = 0; c < 3; c++) Q[3 * a + c] += T[3 * a + c];
+            acc.v[0] += dot3(D + 3 * a, Q + 3 * a);
           },
           s);
       comm.sum(s.v, 1);

@@ -304,9 +304,11 @@ template <class Exec, class Comm> inline void ImplicitSolver<Exec, Comm>::pack_p
 {
   const int *A = Exec::data(active);
   const ImplicitPair *P = pairs;
-  Exec::assign(hot, 4 * static_cast<std::size_t>(nactive), 0.0);
-  Exec::assign(hot_atoms, 2 * static_cast<std::size_t>(nactive), 0);
-  Exec::assign(pair_vec, 3 * static_cast<std::size_t>(nactive), 0.0);
+  // every entry is written: the normals and atoms here, the slopes and pair vectors by the
+  // gradient before anything reads them
+  Exec::fit(hot, 4 * static_cast<std::size_t>(nactive));
+  Exec::fit(hot_atoms, 2 * static_cast<std::size_t>(nactive));
+  Exec::fit(pair_vec, 3 * static_cast<std::size_t>(nactive));
   double *H = Exec::data(hot);
   int *IJ = Exec::data(hot_atoms);
   exec.for_each(

@@ -93,10 +93,14 @@ void build_stable_pairs(const Exec &exec, const Atoms &atoms,
     for (int ii = 0; ii < inum; ii++) bound += atoms.numneigh(atoms.atom(ii));
     Exec::fit(arrays.pairs, static_cast<std::size_t>(bound) + bound / 8);
     ImplicitPair *const pairs = Exec::data(arrays.pairs);
-    int k = 0;
-    for (int ii = 0; ii < inum; ii++)
-      k += atom_implicit_pairs<KIND, P>(atoms, atoms.atom(ii), in, pairs + k);
-    arrays.npairs = k;
+    // through exec (in order), whose loops may be compiled for this CPU (SerialExecFma)
+    int count = 0;
+    int *const k = &count;
+    exec.for_each(
+        inum, SQUEEZE_LAMBDA(const int ii) {
+          *k += atom_implicit_pairs<KIND, P>(atoms, atoms.atom(ii), in, pairs + *k);
+        });
+    arrays.npairs = count;
     return;
   }
   Exec::fit(arrays.pair_offset, inum);
