@@ -58,9 +58,11 @@ class FixSqueezeStable : public Fix {
     ghosts.exchange(lmp, static_cast<Fix *>(this), data, width, forward);
   }
   void restrict_exchange(const double *atom_flags) { ghosts.restrict_to(atom_flags); }
+  // (one rank: nothing to do; the solver sums a few values per pass, and an MPI_Allreduce on
+  // one rank still costs a call into MPI per sum)
   void sum_over_ranks(double *data, int count)
   {
-    MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
+    if (comm->nprocs > 1) MPI_Allreduce(MPI_IN_PLACE, data, count, MPI_DOUBLE, MPI_SUM, world);
   }
   // One rank: the owned atom of every ghost (its periodic image), indexed by the ghost's index
   // minus nlocal, whose unknowns the solve takes for the ghost's, so that it exchanges nothing.
