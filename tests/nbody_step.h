@@ -66,6 +66,9 @@ inline ImplicitInput implicit_input(const Spheres &s, double dt)
   return {pairs, mdt, u};
 }
 
+// Exec: SerialExec, or SerialExecFma (the passes compiled for AVX2 with FMA, as the CPU fix
+// runs them where the CPU has them)
+template <class Exec = squeeze::SerialExec>
 inline std::vector<double> implicit_forces(const Spheres &s, double dt,
                                            const squeeze::ImplicitSettings &set,
                                            squeeze::ImplicitStats *st = nullptr,
@@ -78,8 +81,8 @@ inline std::vector<double> implicit_forces(const Spheres &s, double dt,
   std::vector<double> &mdt = in.mdt, &u = in.u;
   SerialComm comm;
   squeeze::ImplicitWorkspace<squeeze::SerialExec> work;
-  squeeze::ImplicitSolver<squeeze::SerialExec, SerialComm> solver(
-      pairs.data(), static_cast<int>(pairs.size()), N, N, mdt.data(), comm, work);
+  squeeze::ImplicitSolver<Exec, SerialComm> solver(pairs.data(), static_cast<int>(pairs.size()), N,
+                                                   N, mdt.data(), comm, work);
   const auto stats = solver.solve(u.data(), set, start);
   if (st) *st = stats;
   if (pairs_out) *pairs_out = pairs;

@@ -276,6 +276,37 @@ TEST(ImplicitSolve, StartFromTheLastForcesKeepsTheStepAndTheSplit)
   }
 }
 
+TEST(ImplicitSolve, FmaLoopsGiveTheSameStep)
+{
+  // The CPU fix runs the solver's passes compiled for AVX2 with FMA where the CPU has them
+  // (SerialExecFma; elsewhere it is SerialExec). The two differ in rounding only: the same step
+  // to the tolerance, the same Newton iterations within one, on clusters of several partners.
+  std::printf("this CPU %s the FMA loops\n", host_has_fma() ? "runs" : "does not run");
+  for (double n : {0.5, 1.0, 1.5}) {
+    Spheres s = squeeze_test::make_cluster(0.1, 1.0, n, 0.5, 7);
+    s.form = octave_form(n);
+    s.gapcut = 0.6;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (auto &v : s.v) v = 0.1 * U(rng);
+    ImplicitSettings set;
+    set.tol = 1e-10;
+    ImplicitStats plain, fma;
+    const auto f_plain = squeeze_test::implicit_forces<SerialExec>(s, 1e-2, set, &plain);
+    const auto f_fma = squeeze_test::implicit_forces<SerialExecFma>(s, 1e-2, set, &fma);
+    ASSERT_TRUE(plain.converged && fma.converged) << "n=" << n;
+    EXPECT_GT(plain.newton, 0) << "n=" << n;
+    EXPECT_LE(std::abs(plain.newton - fma.newton), 1) << "n=" << n;
+    double fscale = 0, diff = 0;
+    for (std::size_t k = 0; k < f_plain.size(); k++) {
+      fscale = std::fmax(fscale, std::fabs(f_plain[k]));
+      diff = std::fmax(diff, std::fabs(f_fma[k] - f_plain[k]));
+    }
+    EXPECT_GT(fscale, 0.0);
+    EXPECT_LE(diff, 1e-8 * fscale) << "n=" << n;
+  }
+}
+
 TEST(ImplicitSolve, HeldSphereIsNotMovedAndGuardKeepsTheGap)
 {
   // a sphere driven hard onto a held one at a huge step: held stays at rest (u = 0), the gap
