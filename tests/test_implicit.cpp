@@ -27,6 +27,18 @@ const FilmForm *octave_form(double n)
   return &stores.back().form;
 }
 
+// a 7-sphere cluster (squeeze_test::make_cluster) with the shipped form of n, gapcut 0.6 and
+// random velocities of up to 0.1 drawn from rng
+Spheres moving_cluster(double n, std::mt19937 &rng)
+{
+  Spheres s = squeeze_test::make_cluster(0.1, 1.0, n, 0.5, 7);
+  s.form = octave_form(n);
+  s.gapcut = 0.6;
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (auto &v : s.v) v = 0.1 * U(rng);
+  return s;
+}
+
 // unit spheres (d = 1, density 1) on the x axis with these surface gaps, n = 1, floor 0.01: the
 // gap-guard scenes
 Spheres newtonian_row(std::initializer_list<double> gaps)
@@ -224,12 +236,9 @@ TEST(ImplicitSolve, StartFromTheLastForcesKeepsTheStepAndTheSplit)
   // From the solution's own forces (solved to 1e-12) no Newton iteration is left at 1e-10; from
   // forces 1% off the solve takes fewer passes over the pairs than from the last drift.
   for (double n : {0.5, 1.0, 1.5}) {
-    Spheres s = squeeze_test::make_cluster(0.1, 1.0, n, 0.5, 7);
-    s.form = octave_form(n);
-    s.gapcut = 0.6;
     std::mt19937 rng(5);
+    const Spheres s = moving_cluster(n, rng);
     std::uniform_real_distribution<double> U(-1, 1);
-    for (auto &v : s.v) v = 0.1 * U(rng);
     const double dt = 1e-2;
     ImplicitSettings set;
     set.tol = 1e-12;
@@ -283,12 +292,8 @@ TEST(ImplicitSolve, FmaLoopsGiveTheSameStep)
   // to the tolerance, the same Newton iterations within one, on clusters of several partners.
   std::printf("this CPU %s the FMA loops\n", host_has_fma() ? "runs" : "does not run");
   for (double n : {0.5, 1.0, 1.5}) {
-    Spheres s = squeeze_test::make_cluster(0.1, 1.0, n, 0.5, 7);
-    s.form = octave_form(n);
-    s.gapcut = 0.6;
     std::mt19937 rng(11);
-    std::uniform_real_distribution<double> U(-1, 1);
-    for (auto &v : s.v) v = 0.1 * U(rng);
+    const Spheres s = moving_cluster(n, rng);
     ImplicitSettings set;
     set.tol = 1e-10;
     ImplicitStats plain, fma;
