@@ -172,9 +172,9 @@ void FixSqueezeStable::stable_step(int vflag)
   const VirialRequest vreq = virial_request(vflag);
   HostSide side{this};
   const squeeze::StableStepRequest req = step_request(vreq);
-  const squeeze::StableStepResult result = fma_loops
-      ? squeeze::stable_step(squeeze::SerialExecFma(), pair->host_atoms(), side, arrays, req)
-      : squeeze::stable_step(squeeze::SerialExec(), pair->host_atoms(), side, arrays, req);
+  const squeeze::StableStepResult result = squeeze::with_host_exec(fma_loops, [&](auto exec) {
+    return squeeze::stable_step(exec, pair->host_atoms(), side, arrays, req);
+  });
   record_solve(result.stats);
   keep_forces_step();
   add_virial(vreq, result.virial, arrays.vimpl.data());

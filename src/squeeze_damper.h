@@ -34,7 +34,14 @@ struct DamperLaw {
   double lin = 0.0;     // A vreg^(n-1): slope of the linear law
 };
 
-// vreg_power = vreg^(n-1), the same for every pair of a type pair (PairParams::vreg_power)
+// vreg^(n-1), the linear law's slope per unit A (0 for vreg = 0)
+SQUEEZE_FUNCTION double vreg_power_for(double vreg, double n)
+{
+  return vreg > 0.0 ? std::pow(vreg, n - 1.0) : 0.0;
+}
+
+// vreg_power = vreg_power_for(vreg, n), the same for every pair of a type pair
+// (PairParams::vreg_power)
 SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg, double vreg_power)
 {
   DamperLaw L;
@@ -47,7 +54,7 @@ SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg, double vr
 
 SQUEEZE_FUNCTION DamperLaw damper_law(double A, double n, double vreg)
 {
-  return damper_law(A, n, vreg, vreg > 0.0 ? std::pow(vreg, n - 1.0) : 0.0);
+  return damper_law(A, n, vreg, vreg_power_for(vreg, n));
 }
 
 // s^n with the flow indices a scene is likely to use done without std::pow

@@ -137,6 +137,13 @@ struct SerialExecFma : SerialExec {
 #endif
 };
 
+// f(exec) with the host policy this CPU runs fastest (fma: host_has_fma(), taken once by the
+// caller); the one choice of the CPU fix and of the kk fix's in-order solve
+template <class F> auto with_host_exec(bool fma, const F &f) -> decltype(f(SerialExec()))
+{
+  return fma ? f(SerialExecFma()) : f(SerialExec());
+}
+
 #if defined(KOKKOS_LAMBDA)
 #define SQUEEZE_LAMBDA KOKKOS_LAMBDA
 #else

@@ -55,7 +55,7 @@ struct PairParams {
   void set_vreg(double v)
   {
     vreg = v;
-    vreg_power = v > 0.0 ? std::pow(v, n - 1.0) : 0.0;
+    vreg_power = vreg_power_for(v, n);
   }
 };
 

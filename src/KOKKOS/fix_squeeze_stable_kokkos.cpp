@@ -90,14 +90,11 @@ template <> struct InOrderSolve<true> {
       double *u, const double *start, squeeze::ImplicitWorkspace<squeeze::SerialExec> &work,
       const squeeze::ImplicitSettings &set)
   {
-    if (squeeze::host_has_fma()) {
-      squeeze::ImplicitSolver<squeeze::SerialExecFma, Comm> solver(pairs, npairs, nlocal, nall, mdt,
-                                                                   comm, work);
+    return squeeze::with_host_exec(squeeze::host_has_fma(), [&](auto exec) {
+      squeeze::ImplicitSolver<decltype(exec), Comm> solver(pairs, npairs, nlocal, nall, mdt, comm,
+                                                           work, exec);
       return solver.solve(u, set, start);
-    }
-    squeeze::ImplicitSolver<squeeze::SerialExec, Comm> solver(pairs, npairs, nlocal, nall, mdt,
-                                                              comm, work);
-    return solver.solve(u, set, start);
+    });
   }
 };
 }    // namespace
