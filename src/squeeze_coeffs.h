@@ -382,12 +382,33 @@ inline void build_power_table(double n, std::vector<double> &table)
   const long double h = 1.0L / power::CELLS;
   for (int cell = 0; cell < power::CELLS; ++cell) {
     const long double centre = 1.0L + (cell + 0.5L) * h;
-    // binom(n, k) mc^(n-k) (h/2)^k, term by term
+    // binom(n, k) mc^(n-k) (h/2)^k, term by term, to degree DEGREE + 3; then the top three
+    // terms economised (t^k = (T_k(t) - lower terms) / 2^(k-1), T_k dropped)
+    long double taylor[power::DEGREE + 4];
     long double coef = std::pow(centre, static_cast<long double>(n));
-    for (int k = 0; k <= power::DEGREE; ++k) {
-      table[static_cast<std::size_t>(cell) * power::CELL_STRIDE + k] = static_cast<double>(coef);
+    for (int k = 0; k <= power::DEGREE + 3; ++k) {
+      taylor[k] = coef;
       coef *= (static_cast<long double>(n) - k) / (k + 1) * (0.5L * h) / centre;
     }
+    for (int k = power::DEGREE + 3; k > power::DEGREE; --k) {
+      // Chebyshev T_k's monomial coefficients, from T_{m+1} = 2 t T_m - T_{m-1}
+      long double prev[power::DEGREE + 4] = {1.0L}, cur[power::DEGREE + 4] = {0.0L, 1.0L};
+      for (int m = 1; m < k; ++m) {
+        long double next[power::DEGREE + 4] = {};
+        for (int i = 0; i <= m; ++i) next[i + 1] += 2.0L * cur[i];
+        for (int i = 0; i <= m; ++i) next[i] -= prev[i];
+        for (int i = 0; i <= m + 1; ++i) {
+          prev[i] = cur[i];
+          cur[i] = next[i];
+        }
+      }
+      const long double top = taylor[k] / cur[k];
+      for (int i = 0; i < k; ++i) taylor[i] -= top * cur[i];
+      taylor[k] = 0.0L;
+    }
+    for (int k = 0; k <= power::DEGREE; ++k)
+      table[static_cast<std::size_t>(cell) * power::CELL_STRIDE + k] =
+          static_cast<double>(taylor[k]);
   }
   for (int e = 1; e < power::EXPONENTS - 1; ++e) {
     const double scale = static_cast<double>(

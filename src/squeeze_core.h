@@ -235,11 +235,11 @@ SQUEEZE_FUNCTION double estrin7(const double *k, double t)
       t4 * ((k[4] + k[5] * t) + t2 * (k[6] + k[7] * t));
 }
 
-// the same for degree 5
-SQUEEZE_FUNCTION double estrin5(const double *k, double t)
+// the same for degree 4
+SQUEEZE_FUNCTION double estrin4(const double *k, double t)
 {
   const double t2 = t * t;
-  return (k[0] + k[1] * t) + t2 * ((k[2] + k[3] * t) + t2 * (k[4] + k[5] * t));
+  return (k[0] + k[1] * t) + t2 * ((k[2] + k[3] * t) + t2 * k[4]);
 }
 
 // The table cell that holds v = 1 + c, and the local coordinate t in it: f = estrin7(cell, t).
@@ -363,25 +363,27 @@ SQUEEZE_FUNCTION double film_parameter(double B, double R, double s0)
 
 // x^n, chosen once per compute() for the n values in use: std::pow costs more than the rest of a
 // pair's force together. HALF, ONE and THREE_HALVES are sqrt and products; TABLE is any n from
-// the per-n table below (within 4 ulp of x^n, at about a third of std::pow's cost); GENERAL is
-// std::pow, for the paper forms and `exact`, which are for comparisons.
+// the per-n table below (within 5 half-ulps of x^n, at about a third of std::pow's cost);
+// GENERAL is std::pow, for the paper forms and `exact`, which are for comparisons.
 enum class PowKind : int { GENERAL = 0, HALF = 1, ONE = 2, THREE_HALVES = 3, TABLE = 4 };
 
 /* x^n for a fixed n from a table made once per n (build_power_table, squeeze_coeffs.h).
    For x = m 2^e, m in [1, 2): x^n = m^n (2^e)^n. (2^e)^n is one entry per biased exponent,
-   each rounded once; m^n is a degree-5 polynomial on each 1/128 of [1, 2), in the cell's local
-   coordinate t in [-1, 1), with m = mc + t h/2 (h = 1/128, mc the cell's centre):
+   each rounded once; m^n is a degree-4 polynomial on each 1/256 of [1, 2), in the cell's local
+   coordinate t in [-1, 1), with m = mc + t h/2 (h = 1/256, mc the cell's centre):
      m^n = mc^n (1 + t h / (2 mc))^n = sum_k binom(n, k) mc^(n-k) (h/2)^k t^k,
-   whose remainder |binom(n, 6)| (1/256)^6 is below 1e-16 of m^n for every n in [0, 3]. The
-   cell and t come off the bits of x (t exactly), so an evaluation is a few integer operations,
-   seven loads and six multiply-adds (degree 7 on 64 cells took 2% more of a pair's time).
-   Zero, subnormal or infinite x and results
+   taken to degree 7 and economised to degree 4 (t^k -> t^k - T_k(t) / 2^(k-1) for k = 7, 6, 5),
+   which leaves about |binom(n, 5)| (1/512)^5 / 16 < 6e-17 of m^n for every n in [0, 3]: within
+   5 half-ulps of x^n, as the degree-5 Taylor table on 1/128 was, with one multiply-add less.
+   The cell and t come off the bits of x (t exactly), so an evaluation is a few integer
+   operations, six loads and five multiply-adds (degree 7 on 64 cells took 2% more of a pair's
+   time; this table 1% less than degree 5 on 128). Zero, subnormal or infinite x and results
    outside the normal range (the exponent entry is 0 there) give 0: not held. x > 0 or not
    held, as a force's x is. */
 namespace power {
-  static constexpr int CELL_BITS = 7;    // top 7 mantissa bits pick the cell
+  static constexpr int CELL_BITS = 8;    // top 8 mantissa bits pick the cell
   static constexpr int CELLS = 1 << CELL_BITS;
-  static constexpr int DEGREE = 5;    // estrin5
+  static constexpr int DEGREE = 4;    // estrin4
   static constexpr int CELL_STRIDE = DEGREE + 1;    // packed (a 64-byte line per cell: no faster)
   static constexpr int EXPONENTS = 2048;    // one entry per biased exponent (0, 2047: unused)
   static constexpr int TABLE_SIZE = CELLS * CELL_STRIDE + EXPONENTS;
@@ -409,7 +411,7 @@ SQUEEZE_FUNCTION double power_from_table(const double *table, double x)
   double frac;
   std::memcpy(&frac, &frac_bits, sizeof frac);    // in [1, 1 + 1/CELLS)
   const double t = (2.0 * power::CELLS) * frac - (2.0 * power::CELLS + 1.0);    // exact
-  return estrin5(table + cell * power::CELL_STRIDE, t) *
+  return estrin4(table + cell * power::CELL_STRIDE, t) *
       table[power::CELLS * power::CELL_STRIDE + exponent];
 }
 
