@@ -4,7 +4,7 @@
 
    Follows LAMMPS's KOKKOS conventions (pair_gran_hooke_history_kokkos.cpp, pair_lj_cut_kokkos.cpp):
    AtomKokkos views with sync/modified by datamask, the neighbour request adjusted after the CPU
-   class made it, forces and per-atom virial scattered as NeedDup / AtomicDup choose, per-atom
+   class made it, forces and per-atom virial combined as NeedDup / AtomicDup choose, per-atom
    virial in a DualView, fdotr virial for half lists. Only public Kokkos API. The loop body is
    the CPU style's, squeeze::partner_forces(), on the same PairParams, copied to the device once per
    init_one() (restart, run, fix adapt).
@@ -375,13 +375,16 @@ void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
   using Plain = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 0>;
   using Tally = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 1>;
   const int inum = list->inum;
+  // dynamic chunks: the pairs inside gapcut, not the atoms, set a thread's work
+  using PairPolicy = Kokkos::RangePolicy<DeviceType, Kokkos::Schedule<Kokkos::Dynamic>>;
   // per-thread copies exactly when LAMMPS's NeedDup asks for them (half/thread lists, CPU threads)
   const bool need_dup = std::is_same<typename NeedDup<NEIGHFLAG, DeviceType>::value,
                                      Kokkos::Experimental::ScatterDuplicated>::value;
+  if (need_dup) prepare_thread_forces();
   auto scatter_into = [&](auto &kernel) {
     using namespace Kokkos::Experimental;
     if (need_dup) {
-      kernel.dup_f = create_scatter_view<ScatterSum, ScatterDuplicated>(f);
+      kernel.thread_f = thread_forces;
       if (vflag_atom)
         kernel.dup_vatom = create_scatter_view<ScatterSum, ScatterDuplicated>(d_vatom);
     } else {
@@ -392,22 +395,53 @@ void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
   };
   auto contribute = [&](auto &kernel) {
     if (!need_dup) return;
-    Kokkos::Experimental::contribute(f, kernel.dup_f);
+    contribute_thread_forces();
     if (vflag_atom) Kokkos::Experimental::contribute(d_vatom, kernel.dup_vatom);
   };
   if (vflag_global || vflag_atom) {
     Tally kernel;
     fill_kernel(kernel);
     scatter_into(kernel);
-    Kokkos::parallel_reduce(Kokkos::RangePolicy<DeviceType>(0, inum), kernel, ev);
+    Kokkos::parallel_reduce(PairPolicy(0, inum, Kokkos::ChunkSize(64)), kernel, ev);
     contribute(kernel);
   } else {
     Plain kernel;
     fill_kernel(kernel);
     scatter_into(kernel);
-    Kokkos::parallel_for(Kokkos::RangePolicy<DeviceType>(0, inum), kernel);
+    Kokkos::parallel_for(PairPolicy(0, inum, Kokkos::ChunkSize(64)), kernel);
     contribute(kernel);
   }
+}
+
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::prepare_thread_forces()
+{
+  static_assert(std::is_same<typename AT::t_f_array::array_layout, Kokkos::LayoutRight>::value,
+                "ThreadForces takes f as 3 values per atom");
+  const std::size_t stride = 3 * f.extent(0);
+  const std::size_t size = (thread_forces.token.size() - 1) * stride;
+  // a new view is zero, as the copies are between steps
+  if (d_thread_copies.extent(0) != size)
+    d_thread_copies = Kokkos::View<double *, DeviceType>("pair:squeeze:thread_forces", size);
+  thread_forces.f = f.data();
+  thread_forces.copies = d_thread_copies.data();
+  thread_forces.stride = stride;
+}
+
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::contribute_thread_forces()
+{
+  const ThreadForces<DeviceType> forces = thread_forces;
+  const int copies = forces.token.size() - 1;
+  if (copies == 0) return;
+  Kokkos::parallel_for(
+      Kokkos::RangePolicy<DeviceType>(0, 3 * nall), KOKKOS_LAMBDA(const int k) {
+        double sum = 0.0;
+        for (int c = 0; c < copies; c++) {
+          double &value = forces.copies[c * forces.stride + k];
+          sum += value;
+          value = 0.0;
+        }
+        forces.f[k] += sum;
+      });
 }
 
 // everything but the force scatter
@@ -581,6 +615,7 @@ template <class DeviceType> double PairSqueezePowerlawKokkos<DeviceType>::memory
       static_cast<double>(k_params.extent(0) * k_params.extent(1)) * sizeof(squeeze::PairParams);
   for (const auto &entry : d_cells)
     bytes += static_cast<double>(entry.second.extent(0)) * sizeof(double);
+  bytes += static_cast<double>(d_thread_copies.extent(0)) * sizeof(double);
   return bytes;
 }
 

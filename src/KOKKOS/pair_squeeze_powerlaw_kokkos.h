@@ -9,10 +9,11 @@
    tables they point to, and one functor templated on form x neighbour-list flavour x newton x
    virial x scatter method, chosen once per compute().
 
-   Forces on j (half lists) are combined as every LAMMPS Kokkos pair style does it: through a
-   ScatterView that pair_kokkos.h's NeedDup / AtomicDup make duplicated per thread (half/thread
-   lists on OpenMP), atomic (half/thread lists on GPUs) or plain (half lists, one thread); full
-   lists (package kokkos neigh full, newton off) never write to j.
+   Forces on j (half lists) are combined where pair_kokkos.h's NeedDup / AtomicDup say: per-thread
+   copies (half/thread lists on OpenMP: ThreadForces below, which one thread writes into f
+   itself), atomic (half/thread lists on GPUs) or plain (half lists, one thread), through a
+   ScatterView in the last two; full lists (package kokkos neigh full, newton off) never write
+   to j. Atoms go to the host threads in dynamic chunks.
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -56,6 +57,38 @@ using SqueezeVirialScatter =
     Kokkos::Experimental::ScatterView<F_FLOAT *[6], typename DAT::t_virial_array::array_layout,
                                       typename KKDevice<DeviceType>::value,
                                       Kokkos::Experimental::ScatterSum, Duplication>;
+
+/* ----------------------------------------------------------------------
+   Forces of a half list on host threads, where NeedDup asks for per-thread copies: the thread
+   with token 0 adds into f itself, each other thread into a copy of its own, which
+   contribute_thread_forces() adds to f and zeroes in the same pass. Against a duplicated
+   ScatterView: one copy fewer to zero, read and add (none on one thread), and no zeroing pass.
+   The copies are zero between steps.
+------------------------------------------------------------------------- */
+
+template <class DeviceType> struct ThreadForces {
+  // the host's token even in a GPU build's device instantiation, where NeedDup never asks for
+  // copies: a device token would allocate its buffer with every pair style
+  using Token = Kokkos::Experimental::UniqueToken<Kokkos::DefaultHostExecutionSpace,
+                                                  Kokkos::Experimental::UniqueTokenScope::Global>;
+  double *f = nullptr;         // f's data: LayoutRight, 3 per atom
+  double *copies = nullptr;    // token.size() - 1 copies, stride apart
+  std::size_t stride = 0;      // 3 x f's extent
+  Token token;
+
+  // this thread's forces, 3 per atom (release(id) when done)
+  KOKKOS_INLINE_FUNCTION double *acquire(int &id) const
+  {
+    id = token.acquire();
+    return id == 0 ? f : copies + (id - 1) * stride;
+  }
+};
+
+// ThreadForces' rows as a ScatterAccess is indexed
+struct ThreadForceAccess {
+  double *base;
+  KOKKOS_INLINE_FUNCTION double &operator()(int i, int d) const { return base[3 * i + d]; }
+};
 
 template <class DeviceType>
 using SqueezeParamsDual = Kokkos::DualView<squeeze::PairParams **, Kokkos::LayoutRight, DeviceType>;
@@ -127,8 +160,8 @@ struct PairSqueezePowerlawKernel {
   Kokkos::View<const double *, DeviceType> shares;    // vreg auto: inverse mass shares z / m
   double dt = 0.0;
   typename AT::t_int_1d_randomread type;
-  SqueezeForceScatter<DeviceType, Dup> dup_f;
-  SqueezeForceScatter<DeviceType, NonDup> ndup_f;
+  ThreadForces<DeviceType> thread_f;                 // NeedDup: host threads
+  SqueezeForceScatter<DeviceType, NonDup> ndup_f;    // else (atomic where AtomicDup says)
   SqueezeVirialScatter<DeviceType, Dup> dup_vatom;
   SqueezeVirialScatter<DeviceType, NonDup> ndup_vatom;
   typename AT::t_neighbors_2d d_neighbors;
@@ -199,20 +232,42 @@ struct PairSqueezePowerlawKernel {
   }
 
 #ifdef SQUEEZE_FMA_CLONE
-  SQUEEZE_TARGET_FMA void pair_loop_fma(const int ii, EV_FLOAT &ev) const { pair_loop_body(ii, ev); }
+  SQUEEZE_TARGET_FMA void pair_loop_fma(const int ii, EV_FLOAT &ev) const
+  {
+    pair_loop_body(ii, ev);
+  }
 #endif
 
   KOKKOS_FORCEINLINE_FUNCTION
   void pair_loop_body(const int ii, EV_FLOAT &ev) const
   {
-    auto v_f = ScatterViewHelper<NeedDup_t, decltype(dup_f), decltype(ndup_f)>::get(dup_f, ndup_f);
-    auto a_f = v_f.template access<Atomic_t>();
+    pair_loop_into(ii, ev, NeedDup_t());
+  }
 
+  KOKKOS_FORCEINLINE_FUNCTION
+  void pair_loop_into(const int ii, EV_FLOAT &ev, NonDup) const
+  {
+    auto a_f = ndup_f.template access<Atomic_t>();
+    atom_forces(ii, ev, a_f);
+  }
+
+  KOKKOS_FORCEINLINE_FUNCTION
+  void pair_loop_into(const int ii, EV_FLOAT &ev, Dup) const
+  {
+    int id;
+    ThreadForceAccess a_f{thread_f.acquire(id)};
+    atom_forces(ii, ev, a_f);
+    thread_f.token.release(id);
+  }
+
+  template <class ForceAccess>
+  KOKKOS_FORCEINLINE_FUNCTION void atom_forces(const int ii, EV_FLOAT &ev, ForceAccess &a_f) const
+  {
     const int i = d_ilist[ii];
-    const Partners<decltype(a_f)> partners{*this, a_f, ev, i, &params(type[i], 0)};
+    const Partners<ForceAccess> partners{*this, a_f, ev, i, &params(type[i], 0)};
     double fi[3] = {0.0, 0.0, 0.0};
-    squeeze::partner_forces<KIND, POW, BLOCK>(partners, x(i, 0), x(i, 1), x(i, 2), v(i, 0),
-                                              v(i, 1), v(i, 2), radius[i], d_numneigh[i], fi);
+    squeeze::partner_forces<KIND, POW, BLOCK>(partners, x(i, 0), x(i, 1), x(i, 2), v(i, 0), v(i, 1),
+                                              v(i, 2), radius[i], d_numneigh[i], fi);
     a_f(i, 0) += fi[0];
     a_f(i, 1) += fi[1];
     a_f(i, 2) += fi[2];
@@ -288,6 +343,11 @@ class PairSqueezePowerlawKokkos : public PairSqueezePowerlaw, public KokkosBase 
   int neighflag;
   int nlocal, nall;
 
+  // half lists on host threads (NeedDup): the copies of ThreadForces, kept from step to step
+  Kokkos::View<double *, DeviceType> d_thread_copies;
+  ThreadForces<DeviceType> thread_forces;
+  void prepare_thread_forces();
+
   void take_atom_views();
   const double *device_table(const double *host_cells, std::size_t size);
   void check_radii_on_device();
@@ -312,6 +372,8 @@ class PairSqueezePowerlawKokkos : public PairSqueezePowerlaw, public KokkosBase 
  public:
   // public: CUDA's device lambdas may not sit in protected member functions
   void count_partners_kk();
+  // ThreadForces' copies added to f and zeroed, for the nall atoms a kernel may have written
+  void contribute_thread_forces();
 
   // A per-atom array in DeviceType's memory (width values per atom) through CommKokkos's device
   // path (SQUEEZE_KK_DEVICE_COMM), packed and unpacked by kernels: true where done; false where
