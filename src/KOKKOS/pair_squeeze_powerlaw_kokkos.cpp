@@ -375,8 +375,10 @@ void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
   using Plain = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 0>;
   using Tally = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 1>;
   const int inum = list->inum;
-  // dynamic chunks: the pairs inside gapcut, not the atoms, set a thread's work
+  // host threads take 64 atoms at a time, dynamically: the pairs inside gapcut, not the atoms,
+  // set a thread's work
   using PairPolicy = Kokkos::RangePolicy<DeviceType, Kokkos::Schedule<Kokkos::Dynamic>>;
+  const Kokkos::ChunkSize chunk(64 / Plain::ATOMS);
   // per-thread copies exactly when LAMMPS's NeedDup asks for them (half/thread lists, CPU threads)
   const bool need_dup = std::is_same<typename NeedDup<NEIGHFLAG, DeviceType>::value,
                                      Kokkos::Experimental::ScatterDuplicated>::value;
@@ -402,13 +404,13 @@ void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
     Tally kernel;
     fill_kernel(kernel);
     scatter_into(kernel);
-    Kokkos::parallel_reduce(PairPolicy(0, inum, Kokkos::ChunkSize(64)), kernel, ev);
+    Kokkos::parallel_reduce(PairPolicy(0, Tally::items(inum), chunk), kernel, ev);
     contribute(kernel);
   } else {
     Plain kernel;
     fill_kernel(kernel);
     scatter_into(kernel);
-    Kokkos::parallel_for(PairPolicy(0, inum, Kokkos::ChunkSize(64)), kernel);
+    Kokkos::parallel_for(PairPolicy(0, Plain::items(inum), chunk), kernel);
     contribute(kernel);
   }
 }
@@ -462,6 +464,7 @@ void PairSqueezePowerlawKokkos<DeviceType>::fill_kernel(Kernel &kernel)
   kernel.params = k_params.template view<DeviceType>();
   kernel.shares = d_shares;
   kernel.nlocal = nlocal;
+  kernel.inum = list->inum;
   kernel.vflag_global = vflag_global;
   kernel.vflag_atom = vflag_atom;
   kernel.fma_loop = fma_loop;

@@ -169,17 +169,19 @@ struct PairSqueezePowerlawKernel {
   typename AT::t_int_1d_randomread d_numneigh;
   typename SqueezeParamsDual<DeviceType>::t_dev_const params;
   int nlocal;
+  int inum;
   int vflag_global, vflag_atom;
 
+  // one work item: ATOMS atoms of the list from item * ATOMS on (items(): how many)
   KOKKOS_INLINE_FUNCTION
-  void operator()(const int ii) const
+  void operator()(const int item) const
   {
     EV_FLOAT ev;
-    pair_loop(ii, ev);
+    pair_loop(item, ev);
   }
 
   KOKKOS_INLINE_FUNCTION
-  void operator()(const int ii, EV_FLOAT &ev) const { pair_loop(ii, ev); }
+  void operator()(const int item, EV_FLOAT &ev) const { pair_loop(item, ev); }
 
   // atom i's partners as squeeze::partner_forces() reads them (squeeze_pair_loop.h)
   template <class ForceAccess> struct Partners {
@@ -215,33 +217,38 @@ struct PairSqueezePowerlawKernel {
   };
 
   // partners in blocks on the host (squeeze_pair_loop.h); a GPU thread takes one at a time
-  static constexpr int BLOCK =
-      std::is_same<typename DeviceType::execution_space, Kokkos::DefaultHostExecutionSpace>::value
-      ? 64
-      : 1;
+  static constexpr bool HOST =
+      std::is_same<typename DeviceType::execution_space, Kokkos::DefaultHostExecutionSpace>::value;
+  static constexpr int BLOCK = HOST ? 64 : 1;
+  // atoms per work item: on the host several, so that a call into the FMA copy below and its
+  // loads of the views are paid per item, not per atom (where an atom has three partners, as in
+  // a dilute suspension, they cost as much as the pairs); one per GPU thread
+  static constexpr int ATOMS = HOST ? 16 : 1;
+  static int items(int inum) { return (inum + ATOMS - 1) / ATOMS; }
 
   int fma_loop = 0;    // host: run pair_loop_fma() (squeeze_pair_loop.h, SQUEEZE_FMA_CLONE)
 
   KOKKOS_INLINE_FUNCTION
-  void pair_loop(const int ii, EV_FLOAT &ev) const
+  void pair_loop(const int item, EV_FLOAT &ev) const
   {
 #ifdef SQUEEZE_FMA_CLONE
-    if (KIND == squeeze::FormKind::OCTAVE && fma_loop) return pair_loop_fma(ii, ev);
+    if (KIND == squeeze::FormKind::OCTAVE && fma_loop) return pair_loop_fma(item, ev);
 #endif
-    pair_loop_body(ii, ev);
+    pair_loop_body(item, ev);
   }
 
 #ifdef SQUEEZE_FMA_CLONE
-  SQUEEZE_TARGET_FMA void pair_loop_fma(const int ii, EV_FLOAT &ev) const
+  SQUEEZE_TARGET_FMA void pair_loop_fma(const int item, EV_FLOAT &ev) const
   {
-    pair_loop_body(ii, ev);
+    pair_loop_body(item, ev);
   }
 #endif
 
   KOKKOS_FORCEINLINE_FUNCTION
-  void pair_loop_body(const int ii, EV_FLOAT &ev) const
+  void pair_loop_body(const int item, EV_FLOAT &ev) const
   {
-    pair_loop_into(ii, ev, NeedDup_t());
+    const int end = (item + 1) * ATOMS < inum ? (item + 1) * ATOMS : inum;
+    for (int ii = item * ATOMS; ii < end; ii++) pair_loop_into(ii, ev, NeedDup_t());
   }
 
   KOKKOS_FORCEINLINE_FUNCTION
