@@ -112,14 +112,14 @@ ImplicitSolver<Exec, Comm>::gradient(const double *u, const double *w, StartTerm
   ImplicitPair *P = pairs;
   // n < 1: dF/dV = n F / V diverges at V = 0, and Newton's steps for a pair whose speed is
   // near zero flip its sign from one iterate to the next (sqrt-like), or get trapped there.
-  // Far from the solution (relative residual above 0.3: from 0.1 on, a solve took 15% more
-  // Newton iterations), and for a pair whose speed changed sign since the last iterate, the
-  // Newton matrix takes the secant slope F / V instead, which is larger than dF/dV for n < 1
-  // and never reverses a pair's speed in the model (a Picard step); otherwise dF/dV (quadratic
-  // convergence). Both with a floor on the speed, 1e-3 of the RMS approach speed of all pairs
-  // times the residual.
+  // Far from the solution (relative residual above 0.6; from 0.3 on, a solve took 1.4% more
+  // Newton iterations, from 0.15 on 6%, and tangents from the start 3% more), and for a pair
+  // whose speed changed sign since the last iterate, the Newton matrix takes the secant slope
+  // F / V instead, which is larger than dF/dV for n < 1 and never reverses a pair's speed in the
+  // model (a Picard step); otherwise dF/dV (quadratic convergence). Both with a floor on the
+  // speed, 1e-3 of the RMS approach speed of all pairs times the residual.
   const double floor_now = speed_floor * (last_residual < 1.0 ? last_residual : 1.0);
-  const bool far = last_residual > 0.3;
+  const bool far = last_residual > 0.6;
   const int *A = Exec::data(active);
   double *H = Exec::data(hot), *T = Exec::data(pair_vec);
   const bool at_start = start != nullptr;
