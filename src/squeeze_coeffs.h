@@ -374,6 +374,26 @@ struct FilmFormStore {
   }
 };
 
+// sum_k cheb[k] T_k(t) as monomial coefficients in t (degree < 16, well conditioned on [-1, 1]
+// where the coefficients decay fast), in double or long double
+template <class T> inline void chebyshev_to_monomial(const T *cheb, int count, T *mono)
+{
+  std::vector<T> t_prev(count, T(0)), t_cur(count, T(0)), t_next(count, T(0));
+  for (int k = 0; k < count; ++k) mono[k] = T(0);
+  t_prev[0] = T(1);    // T_0
+  mono[0] += cheb[0];
+  if (count == 1) return;
+  t_cur[1] = T(1);    // T_1
+  mono[1] += cheb[1];
+  for (int k = 2; k < count; ++k) {
+    // T_k = 2 t T_{k-1} - T_{k-2}
+    for (int p = 0; p < count; ++p) t_next[p] = (p > 0 ? T(2) * t_cur[p - 1] : T(0)) - t_prev[p];
+    for (int p = 0; p < count; ++p) mono[p] += cheb[k] * t_next[p];
+    t_prev.swap(t_cur);
+    t_cur.swap(t_next);
+  }
+}
+
 // The x^n table of power_from_table (squeeze_core.h) for this n, in long double: each entry is
 // rounded to double once.
 inline void build_power_table(double n, std::vector<double> &table)
@@ -391,19 +411,11 @@ inline void build_power_table(double n, std::vector<double> &table)
       coef *= (static_cast<long double>(n) - k) / (k + 1) * (0.5L * h) / centre;
     }
     for (int k = power::DEGREE + 3; k > power::DEGREE; --k) {
-      // Chebyshev T_k's monomial coefficients, from T_{m+1} = 2 t T_m - T_{m-1}
-      long double prev[power::DEGREE + 4] = {1.0L}, cur[power::DEGREE + 4] = {0.0L, 1.0L};
-      for (int m = 1; m < k; ++m) {
-        long double next[power::DEGREE + 4] = {};
-        for (int i = 0; i <= m; ++i) next[i + 1] += 2.0L * cur[i];
-        for (int i = 0; i <= m; ++i) next[i] -= prev[i];
-        for (int i = 0; i <= m + 1; ++i) {
-          prev[i] = cur[i];
-          cur[i] = next[i];
-        }
-      }
-      const long double top = taylor[k] / cur[k];
-      for (int i = 0; i < k; ++i) taylor[i] -= top * cur[i];
+      long double unit[power::DEGREE + 4] = {}, Tk[power::DEGREE + 4];
+      unit[k] = 1.0L;
+      chebyshev_to_monomial(unit, k + 1, Tk);    // T_k's monomial coefficients
+      const long double top = taylor[k] / Tk[k];
+      for (int i = 0; i < k; ++i) taylor[i] -= top * Tk[i];
       taylor[k] = 0.0L;
     }
     for (int k = 0; k <= power::DEGREE; ++k)
@@ -456,26 +468,6 @@ namespace octave {
       coef[k] = (k == 0 ? 1.0 : 2.0) * s / m;
     }
     return coef;
-  }
-
-  // sum_k cheb[k] T_k(t) as monomial coefficients in t (degree < 16, well conditioned on [-1, 1]
-  // here because the coefficients decay fast)
-  inline void chebyshev_to_monomial(const double *cheb, int count, double *mono)
-  {
-    std::vector<double> t_prev(count, 0.0), t_cur(count, 0.0), t_next(count, 0.0);
-    for (int k = 0; k < count; ++k) mono[k] = 0.0;
-    t_prev[0] = 1.0;    // T_0
-    mono[0] += cheb[0];
-    if (count == 1) return;
-    t_cur[1] = 1.0;    // T_1
-    mono[1] += cheb[1];
-    for (int k = 2; k < count; ++k) {
-      // T_k = 2 t T_{k-1} - T_{k-2}
-      for (int p = 0; p < count; ++p) t_next[p] = (p > 0 ? 2.0 * t_cur[p - 1] : 0.0) - t_prev[p];
-      for (int p = 0; p < count; ++p) mono[p] += cheb[k] * t_next[p];
-      t_prev.swap(t_cur);
-      t_cur.swap(t_next);
-    }
   }
 
   // Builds the run-time table: for each cell, Chebyshev interpolation at 16 points, truncated to

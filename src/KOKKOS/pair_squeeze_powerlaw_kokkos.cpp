@@ -431,7 +431,7 @@ template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::prepare_
 
 template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::contribute_thread_forces()
 {
-  const ThreadForces<DeviceType> forces = thread_forces;
+  const ThreadForces forces = thread_forces;
   const int copies = forces.token.size() - 1;
   if (copies == 0) return;
   Kokkos::parallel_for(

@@ -66,8 +66,8 @@ using SqueezeVirialScatter =
    The copies are zero between steps.
 ------------------------------------------------------------------------- */
 
-template <class DeviceType> struct ThreadForces {
-  // the host's token even in a GPU build's device instantiation, where NeedDup never asks for
+struct ThreadForces {
+  // the host's token, also in a GPU build's device instantiation, where NeedDup never asks for
   // copies: a device token would allocate its buffer with every pair style
   using Token = Kokkos::Experimental::UniqueToken<Kokkos::DefaultHostExecutionSpace,
                                                   Kokkos::Experimental::UniqueTokenScope::Global>;
@@ -160,7 +160,7 @@ struct PairSqueezePowerlawKernel {
   Kokkos::View<const double *, DeviceType> shares;    // vreg auto: inverse mass shares z / m
   double dt = 0.0;
   typename AT::t_int_1d_randomread type;
-  ThreadForces<DeviceType> thread_f;                 // NeedDup: host threads
+  ThreadForces thread_f;                             // NeedDup: host threads
   SqueezeForceScatter<DeviceType, NonDup> ndup_f;    // else (atomic where AtomicDup says)
   SqueezeVirialScatter<DeviceType, Dup> dup_vatom;
   SqueezeVirialScatter<DeviceType, NonDup> ndup_vatom;
@@ -247,24 +247,31 @@ struct PairSqueezePowerlawKernel {
   KOKKOS_FORCEINLINE_FUNCTION
   void pair_loop_body(const int item, EV_FLOAT &ev) const
   {
-    const int end = (item + 1) * ATOMS < inum ? (item + 1) * ATOMS : inum;
-    for (int ii = item * ATOMS; ii < end; ii++) pair_loop_into(ii, ev, NeedDup_t());
+    item_into(item, ev, NeedDup_t());
   }
 
+  // the item's atoms, with the force access taken once for them
   KOKKOS_FORCEINLINE_FUNCTION
-  void pair_loop_into(const int ii, EV_FLOAT &ev, NonDup) const
+  void item_into(const int item, EV_FLOAT &ev, NonDup) const
   {
     auto a_f = ndup_f.template access<Atomic_t>();
-    atom_forces(ii, ev, a_f);
+    item_forces(item, ev, a_f);
   }
 
   KOKKOS_FORCEINLINE_FUNCTION
-  void pair_loop_into(const int ii, EV_FLOAT &ev, Dup) const
+  void item_into(const int item, EV_FLOAT &ev, Dup) const
   {
     int id;
     ThreadForceAccess a_f{thread_f.acquire(id)};
-    atom_forces(ii, ev, a_f);
+    item_forces(item, ev, a_f);
     thread_f.token.release(id);
+  }
+
+  template <class ForceAccess>
+  KOKKOS_FORCEINLINE_FUNCTION void item_forces(const int item, EV_FLOAT &ev, ForceAccess &a_f) const
+  {
+    const int end = (item + 1) * ATOMS < inum ? (item + 1) * ATOMS : inum;
+    for (int ii = item * ATOMS; ii < end; ii++) atom_forces(ii, ev, a_f);
   }
 
   template <class ForceAccess>
@@ -352,7 +359,7 @@ class PairSqueezePowerlawKokkos : public PairSqueezePowerlaw, public KokkosBase 
 
   // half lists on host threads (NeedDup): the copies of ThreadForces, kept from step to step
   Kokkos::View<double *, DeviceType> d_thread_copies;
-  ThreadForces<DeviceType> thread_forces;
+  ThreadForces thread_forces;
   void prepare_thread_forces();
 
   void take_atom_views();
