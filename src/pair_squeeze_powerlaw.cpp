@@ -136,19 +136,22 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   if (!implicit_now()) {
     const bool newton = force->newton_pair != 0;
     squeeze::with_form(kind, pow_kind, [&](auto form, auto pow) {
-      constexpr FormKind KIND = decltype(form)::value;
-      constexpr squeeze::PowKind POW = decltype(pow)::value;
-      if (evflag) {
-        if (newton)
-          eval<KIND, POW, 1, 1>();
-        else
-          eval<KIND, POW, 1, 0>();
-      } else {
-        if (newton)
-          eval<KIND, POW, 0, 1>();
-        else
-          eval<KIND, POW, 0, 0>();
-      }
+      squeeze::with_cap(vreg_auto_any, [&](auto cap) {
+        constexpr FormKind KIND = decltype(form)::value;
+        constexpr squeeze::PowKind POW = decltype(pow)::value;
+        constexpr bool CAP = decltype(cap)::value;
+        if (evflag) {
+          if (newton)
+            eval<KIND, POW, CAP, 1, 1>();
+          else
+            eval<KIND, POW, CAP, 1, 0>();
+        } else {
+          if (newton)
+            eval<KIND, POW, CAP, 0, 1>();
+          else
+            eval<KIND, POW, CAP, 0, 0>();
+        }
+      });
     });
   }
 
@@ -157,21 +160,21 @@ void PairSqueezePowerlaw::compute(int eflag, int vflag)
   if (diagnose_next || (check_every > 0 && update->ntimestep % check_every == 0)) diagnose();
 }
 
-template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+template <FormKind KIND, squeeze::PowKind POW, bool CAP, int EVFLAG, int NEWTON_PAIR>
 void PairSqueezePowerlaw::eval()
 {
 #ifdef SQUEEZE_FMA_CLONE
   // the default form only (the paper forms and `exact` are for comparisons)
-  if (KIND == FormKind::OCTAVE && fma_loop) return eval_fma<KIND, POW, EVFLAG, NEWTON_PAIR>();
+  if (KIND == FormKind::OCTAVE && fma_loop) return eval_fma<KIND, POW, CAP, EVFLAG, NEWTON_PAIR>();
 #endif
-  eval_loop<KIND, POW, EVFLAG, NEWTON_PAIR>();
+  eval_loop<KIND, POW, CAP, EVFLAG, NEWTON_PAIR>();
 }
 
 #ifdef SQUEEZE_FMA_CLONE
-template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+template <FormKind KIND, squeeze::PowKind POW, bool CAP, int EVFLAG, int NEWTON_PAIR>
 SQUEEZE_TARGET_FMA void PairSqueezePowerlaw::eval_fma()
 {
-  eval_loop<KIND, POW, EVFLAG, NEWTON_PAIR>();
+  eval_loop<KIND, POW, CAP, EVFLAG, NEWTON_PAIR>();
 }
 #endif
 
@@ -181,7 +184,7 @@ SQUEEZE_TARGET_FMA void PairSqueezePowerlaw::eval_fma()
 #else
 #define SQUEEZE_EVAL_LOOP inline
 #endif
-template <FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+template <FormKind KIND, squeeze::PowKind POW, bool CAP, int EVFLAG, int NEWTON_PAIR>
 SQUEEZE_EVAL_LOOP void PairSqueezePowerlaw::eval_loop()
 {
   const int inum = list->inum;
@@ -233,8 +236,8 @@ SQUEEZE_EVAL_LOOP void PairSqueezePowerlaw::eval_loop()
     partners.jlist = firstneigh[i];
     partners.row = params.data() + atom->type[i] * stride;
     const double *const xi = atom->x[i], *const vi = atom->v[i];
-    squeeze::partner_forces<KIND, POW, 64>(partners, xi[0], xi[1], xi[2], vi[0], vi[1], vi[2],
-                                           atom->radius[i], numneigh[i], atom->f[i]);
+    squeeze::partner_forces<KIND, POW, CAP, 64>(partners, xi[0], xi[1], xi[2], vi[0], vi[1], vi[2],
+                                                atom->radius[i], numneigh[i], atom->f[i]);
   }
 }
 

@@ -139,12 +139,14 @@ class PairSqueezePowerlaw : public Pair {
   void mix_coefficients(int i, int j);
   void warn_if_film_exceeds_spheres(int i, int j);
   squeeze::PowKind pow_kind;    // x^n evaluation, chosen in init for the n values in use
-  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR> void eval();
+  // CAP: vreg auto's cap is tested (some type pair has vreg auto)
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, bool CAP, int EVFLAG, int NEWTON_PAIR>
+  void eval();
   // eval()'s body, compiled as the build asks and, where x86-64 allows, for AVX2 with FMA: the
   // loop that eval() picks for this CPU (fma_loop)
-  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, bool CAP, int EVFLAG, int NEWTON_PAIR>
   void eval_loop();
-  template <squeeze::FormKind KIND, squeeze::PowKind POW, int EVFLAG, int NEWTON_PAIR>
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, bool CAP, int EVFLAG, int NEWTON_PAIR>
   void eval_fma();
   bool fma_loop;
 

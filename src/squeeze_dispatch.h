@@ -63,6 +63,17 @@ template <bool WITH_EXACT = true, class F> void with_form(FormKind form, PowKind
   }
 }
 
+// The force loops' switch besides the form: f(CapTag<cap>()), cap: whether any type pair of the
+// run has vreg auto, so that a loop without it does not test the cap per pair
+template <bool B> using CapTag = std::integral_constant<bool, B>;
+template <class F> void with_cap(bool cap, F &&f)
+{
+  if (cap)
+    f(CapTag<true>());
+  else
+    f(CapTag<false>());
+}
+
 }    // namespace squeeze
 
 #endif

@@ -16,7 +16,8 @@
      int j(int jj)                          the jj-th neighbour, NEIGHMASK applied
      double x(int j, int d), v(int j, int d), radius(int j)
      const PairParams &params(int j)        the type pair (i, j)
-     double inv_stop_rate(const PairParams &, int j) vreg auto's cap (inv_stop_rate_for), else 0
+     double inv_stop_rate(const PairParams &, int j) vreg auto's cap (inv_stop_rate_for), else 0;
+                                            called only where CAP (a run with vreg auto)
      void add(int j, const double *f, const double *del)
                                             force f on i from j at del = x_i - x_j: scatter -f
                                             on j where the style does, and tally
@@ -63,7 +64,7 @@ namespace partner {
 }    // namespace partner
 
 // Blocks of BLOCK partners (the host)
-template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
+template <FormKind KIND, PowKind P, bool CAP, int BLOCK> struct PartnerLoop {
   template <class Partners>
   SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners &partners, const double *xi,
                                                const double *vi, double radi, int jnum, double *sum)
@@ -90,14 +91,14 @@ template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
         const int j = near_j[k];
         const double *const del = near_del[k];
         const PairParams &p = partners.params(j);
-        near_stage[k] = pair_fpair_stage<KIND, P>(p, std::sqrt(del[3]), radi, partners.radius(j),
-                                                  partner::approach(partners, vi, j, del),
-                                                  partners.inv_stop_rate(p, j));
+        near_stage[k] = pair_fpair_stage<KIND, P, CAP>(
+            p, std::sqrt(del[3]), radi, partners.radius(j), partner::approach(partners, vi, j, del),
+            CAP ? partners.inv_stop_rate(p, j) : 0.0);
       }
 
       for (int k = 0; k < near; k++) {
         const int j = near_j[k];
-        const double fpair = pair_force_finish<KIND, P>(partners.params(j), near_stage[k]);
+        const double fpair = pair_force_finish<KIND, P, CAP>(partners.params(j), near_stage[k]);
         partner::add(partners, j, near_del[k], fpair, sum);
       }
     }
@@ -105,7 +106,7 @@ template <FormKind KIND, PowKind P, int BLOCK> struct PartnerLoop {
 };
 
 // One partner at a time (GPU threads): no arrays, which would live in local memory
-template <FormKind KIND, PowKind P> struct PartnerLoop<KIND, P, 1> {
+template <FormKind KIND, PowKind P, bool CAP> struct PartnerLoop<KIND, P, CAP, 1> {
   template <class Partners>
   SQUEEZE_FORCEINLINE_FUNCTION static void run(const Partners &partners, const double *xi,
                                                const double *vi, double radi, int jnum, double *sum)
@@ -118,9 +119,9 @@ template <FormKind KIND, PowKind P> struct PartnerLoop<KIND, P, 1> {
       const double radj = partners.radius(j);
       const double reach = radi + radj + p.gapcut;
       if (rsq > reach * reach) continue;
-      const double fpair = pair_fpair<KIND, P>(p, std::sqrt(rsq), radi, radj,
-                                               partner::approach(partners, vi, j, del),
-                                               partners.inv_stop_rate(p, j));
+      const double fpair = pair_fpair<KIND, P, CAP>(p, std::sqrt(rsq), radi, radj,
+                                                    partner::approach(partners, vi, j, del),
+                                                    CAP ? partners.inv_stop_rate(p, j) : 0.0);
       partner::add(partners, j, del, fpair, sum);
     }
   }
@@ -128,8 +129,9 @@ template <FormKind KIND, PowKind P> struct PartnerLoop<KIND, P, 1> {
 
 // The force on atom i (position xi, velocity vi, radius radi) from its jnum partners, added to
 // fi; every pair's force goes to partners.add(). Partners, xi and vi are taken by value: local
-// copies that no store of a force can alias, so that they stay in registers.
-template <FormKind KIND, PowKind P, int BLOCK, class Partners>
+// copies that no store of a force can alias, so that they stay in registers. CAP: the run has a
+// pair with vreg auto, whose cap is then tested (squeeze_dispatch.h: with_cap).
+template <FormKind KIND, PowKind P, bool CAP, int BLOCK, class Partners>
 SQUEEZE_FORCEINLINE_FUNCTION void
 partner_forces(const Partners partners, const double xi0, const double xi1, const double xi2,
                const double vi0, const double vi1, const double vi2, double radi, int jnum,
@@ -137,7 +139,7 @@ partner_forces(const Partners partners, const double xi0, const double xi1, cons
 {
   const double xi[3] = {xi0, xi1, xi2}, vi[3] = {vi0, vi1, vi2};
   double sum[3] = {0.0, 0.0, 0.0};
-  PartnerLoop<KIND, P, BLOCK>::run(partners, xi, vi, radi, jnum, sum);
+  PartnerLoop<KIND, P, CAP, BLOCK>::run(partners, xi, vi, radi, jnum, sum);
   for (int d = 0; d < 3; d++) fi[d] += sum[d];
 }
 

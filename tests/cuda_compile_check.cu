@@ -48,6 +48,6 @@ struct DevicePartners {
 __global__ void partner_loop(DevicePartners partners, int jnum, double *fi)
 {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
-  squeeze::partner_forces<squeeze::FormKind::OCTAVE, squeeze::PowKind::TABLE, 1>(
+  squeeze::partner_forces<squeeze::FormKind::OCTAVE, squeeze::PowKind::TABLE, true, 1>(
       partners, 0.1 * i, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, jnum, fi + 3 * i);
 }

@@ -223,14 +223,16 @@ void PairSqueezePowerlawKokkos<DeviceType>::compute(int eflag_in, int vflag_in)
   if (neighbor->ago == 0) check_radii_on_device();
   if (vreg_auto_any && !implicit_now() && shares_stale()) count_partners_kk();
 
-  // one dispatch per compute(): form x power x list flavour x newton x scatter x virial; the
+  // one dispatch per compute(): form x power x cap x list flavour x newton x scatter x virial; the
   // specialised powers only for OCTAVE, the paper forms (comparisons) take the general pow
   // (stable mode in dynamics: no force here; stable_step() adds the implicit ones)
   EV_FLOAT ev;
   if (!implicit_now()) {
     // (form exact: refused by init_style())
     squeeze::with_form<false>(form_kind(), pow_kind, [&](auto form, auto pow) {
-      dispatch<decltype(form)::value, decltype(pow)::value>(ev);
+      squeeze::with_cap(vreg_auto_any, [&](auto cap) {
+        dispatch<decltype(form)::value, decltype(pow)::value, decltype(cap)::value>(ev);
+      });
     });
   }
 
@@ -349,31 +351,31 @@ void PairSqueezePowerlawKokkos<DeviceType>::count_outside_range_kk(double &count
 }
 
 template <class DeviceType>
-template <FormKind KIND, PowKind POW>
+template <FormKind KIND, PowKind POW, bool CAP>
 void PairSqueezePowerlawKokkos<DeviceType>::dispatch(EV_FLOAT &ev)
 {
   const bool newton = force->newton_pair != 0;
   if (neighflag == FULL) {
-    launch<KIND, POW, FULL, 0>(ev);    // no writes to j: newton unused
+    launch<KIND, POW, CAP, FULL, 0>(ev);    // no writes to j: newton unused
   } else if (neighflag == HALF) {
     if (newton)
-      launch<KIND, POW, HALF, 1>(ev);
+      launch<KIND, POW, CAP, HALF, 1>(ev);
     else
-      launch<KIND, POW, HALF, 0>(ev);
+      launch<KIND, POW, CAP, HALF, 0>(ev);
   } else {
     if (newton)
-      launch<KIND, POW, HALFTHREAD, 1>(ev);
+      launch<KIND, POW, CAP, HALFTHREAD, 1>(ev);
     else
-      launch<KIND, POW, HALFTHREAD, 0>(ev);
+      launch<KIND, POW, CAP, HALFTHREAD, 0>(ev);
   }
 }
 
 template <class DeviceType>
-template <FormKind KIND, PowKind POW, int NEIGHFLAG, int NEWTON_PAIR>
+template <FormKind KIND, PowKind POW, bool CAP, int NEIGHFLAG, int NEWTON_PAIR>
 void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
 {
-  using Plain = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 0>;
-  using Tally = PairSqueezePowerlawKernel<DeviceType, KIND, POW, NEIGHFLAG, NEWTON_PAIR, 1>;
+  using Plain = PairSqueezePowerlawKernel<DeviceType, KIND, POW, CAP, NEIGHFLAG, NEWTON_PAIR, 0>;
+  using Tally = PairSqueezePowerlawKernel<DeviceType, KIND, POW, CAP, NEIGHFLAG, NEWTON_PAIR, 1>;
   const int inum = list->inum;
   // host threads take 64 atoms at a time, dynamically: the pairs inside gapcut, not the atoms,
   // set a thread's work

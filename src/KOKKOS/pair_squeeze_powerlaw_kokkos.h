@@ -139,10 +139,11 @@ template <class DeviceType> struct SqueezeDeviceAtoms {
    The pair loop. A plain struct of views (copied into the kernel), so that the pair class itself,
    with its host containers, never has to be copyable or device-visible.
    EVFLAG: 0 no tallies; 1 virial tallies (a reduction), global and/or per atom as asked. POW: how
-   x^n is evaluated (squeeze_pair.h), as the CPU style chose it for the n values in use.
+   x^n is evaluated (squeeze_pair.h), as the CPU style chose it for the n values in use. CAP: some
+   type pair has vreg auto, whose cap the loop then tests.
 ------------------------------------------------------------------------- */
 
-template <class DeviceType, squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG,
+template <class DeviceType, squeeze::FormKind KIND, squeeze::PowKind POW, bool CAP, int NEIGHFLAG,
           int NEWTON_PAIR, int EVFLAG>
 struct PairSqueezePowerlawKernel {
   typedef DeviceType device_type;
@@ -280,8 +281,8 @@ struct PairSqueezePowerlawKernel {
     const int i = d_ilist[ii];
     const Partners<ForceAccess> partners{*this, a_f, ev, i, &params(type[i], 0)};
     double fi[3] = {0.0, 0.0, 0.0};
-    squeeze::partner_forces<KIND, POW, BLOCK>(partners, x(i, 0), x(i, 1), x(i, 2), v(i, 0), v(i, 1),
-                                              v(i, 2), radius[i], d_numneigh[i], fi);
+    squeeze::partner_forces<KIND, POW, CAP, BLOCK>(partners, x(i, 0), x(i, 1), x(i, 2), v(i, 0),
+                                                   v(i, 1), v(i, 2), radius[i], d_numneigh[i], fi);
     a_f(i, 0) += fi[0];
     a_f(i, 1) += fi[1];
     a_f(i, 2) += fi[2];
@@ -370,8 +371,8 @@ class PairSqueezePowerlawKokkos : public PairSqueezePowerlaw, public KokkosBase 
   // paper forms outside the file's c range: the CPU class's count_outside_range() on the device
   template <squeeze::FormKind KIND>
   void count_outside_range_kk(double &count, double &cmin, double &cmax);
-  template <squeeze::FormKind KIND, squeeze::PowKind POW> void dispatch(EV_FLOAT &ev);
-  template <squeeze::FormKind KIND, squeeze::PowKind POW, int NEIGHFLAG, int NEWTON_PAIR>
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, bool CAP> void dispatch(EV_FLOAT &ev);
+  template <squeeze::FormKind KIND, squeeze::PowKind POW, bool CAP, int NEIGHFLAG, int NEWTON_PAIR>
   void launch(EV_FLOAT &ev);
   template <class Kernel> void fill_kernel(Kernel &kernel);
   // this step's views for the per-atom passes (take_atom_views() first)
