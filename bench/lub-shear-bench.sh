@@ -58,6 +58,7 @@ plot for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1
 GP
 }
 if [ "${PLOT_ONLY:-0}" = 1 ]; then plot; exit 0; fi
+rm -f log.*    # this run's logs only (the dangerous-build count below)
 "$lmp" -in "$deck/in.shear-pack" -log none -screen none -var cells 6 -var phi 0.40 -var out pack.data
 
 # smin, vreg (as a fraction of rate x diameter) per n: for n = 1.5 smin 1e-3 puts tau_min near
@@ -71,11 +72,16 @@ run() {    # tag n dt stable tol -> prints "wall stress stderr tau_min_min cg ov
   local tag=$1 n=$2 dt=$3 stable=$4 tol=${5:-1e-6} smin vreg t0 wall process
   read -r smin vreg <<< "$(settings "$n")"
   [ -z "${smin_override:-}" ] || smin=$smin_override
+  # the neighbour skin: the stable mode's steps move the spheres (and the sheared box's corners)
+  # 100-300x further than the plain mode's, so that a skin of 0.15 is rebuilt every 6 steps there;
+  # 0.35 takes 6% off its wall time and would cost the plain mode 9% (longer lists)
+  local skin=0.15
+  [ "$stable" = no ] || skin=0.35
   t0=$(date +%s.%N)
   # shellcheck disable=SC2086
   "${launch[@]}" "$lmp" ${LMP_ARGS:-} -in "$deck/in.suspension-shear" -log log.$tag -screen none -echo none -var data pack.data \
     -var n "$n" -var rate 1 -var rho 0.04 -var smin "$smin" -var vreg_strain "$vreg" -var dt_strain "$dt" \
-    -var stable "$stable" -var stable_tol "$tol" -var strain_pre $strain_pre -var strain_avg $strain_avg -var blocks 8 \
+    -var stable "$stable" -var stable_tol "$tol" -var skin $skin -var strain_pre $strain_pre -var strain_avg $strain_avg -var blocks 8 \
     -var thermo_every 50 -var dumps 16 -var tag "$tag" > /dev/null
   process=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
   wall=$(awk '/^Loop time of/ { s += $4 } END { printf "%.2f", s }' log.$tag)
@@ -162,6 +168,8 @@ awk -F, 'NR > 1 && $2 == "stable" { st[$1 " " $3 " " $12] = $6 }
 echo "  goals (issue 21): ratio >= 10x for every n with the stable stress within 1% (or the error"
 echo "  bar); CG < 100 per solve (also for n = 1.5 with smin 0.001); a step at 50-100 tau_min at"
 echo "  most 10x a plain step; no solve unconverged ($(awk -F, '$2 == "stable" { s += $11 } END { print s + 0 }' "$csv") here)"
+# a neighbour build that came late (spheres moved past half the skin) could miss pairs
+echo "  dangerous neighbour builds over all runs: $(cat log.* | awk '/^Dangerous builds/ { s += $4 } END { print s + 0 }')"
 
 plot
 echo "wrote $csv$([ "$csv" != "$root/doc/lub-shear-bench.csv" ] || echo " and doc/lub-shear-bench.png")"
