@@ -32,6 +32,8 @@
 #include "squeeze_implicit.h"
 #include "squeeze_partner_passes.h"
 
+#include <utility>
+
 namespace squeeze {
 
 // The step's per-atom and per-pair arrays, kept from step to step (sized by fit: they only grow)
@@ -40,6 +42,8 @@ template <class Exec> struct StableStepArrays {
   typename Exec::Vec vstar, usol;     // per atom x 3: v*, the solve's unknowns
   typename Exec::Vec mdt;             // per owned atom x 3: m / dt per degree of freedom (0: held)
   typename Exec::Vec fimpl;           // per atom x 3: the pair forces of the step
+  typename Exec::Vec fimpl_before;    // per atom x 3: those of the step before (prior_forces)
+  bool prior_forces = false;          // fimpl_before is of the same atoms as fimpl
   typename Exec::Vec start;           // per owned atom x 3: the solve's start (last step's forces)
   typename Exec::Vec vimpl;           // per atom x 6: the pair virial, where per-atom is asked for
   typename Exec::IVec pair_offset;    // per list atom: its first pair
@@ -55,6 +59,13 @@ struct StableStepRequest {
   bool virial_global;    // the global virial (StableStepResult::virial; otherwise left at 0)
   bool virial_atom;      // per-atom virial (vimpl)
 };
+
+// The start's extrapolation of the pair forces from the last two steps: half the linear one.
+// On the n = 0.5 deck of bench/lub-shear-bench.sh at dt 1e-3 (93 tau_min, stable_tol 1e-4),
+// Newton / CG iterations per solve: 3.66 / 16.36 from f(n-1) alone, 3.55 / 15.84 at 0.3,
+// 3.52 / 15.52 at 0.5, 3.55 / 15.43 at 0.7, 3.58 / 15.69 at 1 (linear); n = 1: CG 16.28 ->
+// 15.67, n = 1.5: 14.46 -> 14.19 at 0.5.
+constexpr double START_EXTRAPOLATION = 0.5;
 
 // The solver's communication (squeeze_implicit.h's Comm) through the fix: no exchange where the
 // solve has no ghosts (one rank), none in reverse with newton off (no ghost terms)
@@ -160,17 +171,21 @@ StableStepResult stable_step(const Exec &exec, const Atoms &atoms, Side &side,
           held_dof_start(held[i], d, m, dt, accel[4 * i + d], mdt[3 * i + d], usol[3 * i + d]);
       });
 
-  // the solve's start where the last step's pair forces are at hand: v = v* + dt f(n-1) / m, the
-  // explicit step of the last forces. Where the stiff pairs balance slowly changing loads, it
+  // the solve's start where the last step's pair forces are at hand: v = v* + dt f / m, the
+  // explicit step of f = f(n-1) + START_EXTRAPOLATION (f(n-1) - f(n-2)) where the step before's
+  // are at hand too, else of f(n-1). Where the stiff pairs balance slowly changing loads, it
   // starts the solve a Newton iteration closer than the last drift's velocities (v = v(n-1/2)).
   double *start = nullptr;
   if (req.warm_start) {
     Exec::fit(arrays.start, 3 * static_cast<std::size_t>(nlocal));
     start = Exec::data(arrays.start);
     const double *const f_last = Exec::data(arrays.fimpl);
+    const double *const f_before = arrays.prior_forces ? Exec::data(arrays.fimpl_before) : f_last;
     exec.for_each(
-        3 * nlocal,
-        SQUEEZE_LAMBDA(const int k) { start[k] = mdt[k] == 0.0 ? 0.0 : f_last[k] / mdt[k]; });
+        3 * nlocal, SQUEEZE_LAMBDA(const int k) {
+          const double f = f_last[k] + START_EXTRAPOLATION * (f_last[k] - f_before[k]);
+          start[k] = mdt[k] == 0.0 ? 0.0 : f / mdt[k];
+        });
   }
 
   // 2. the pairs; one rank: they take the owned atoms of their ghosts, and the solve has none
@@ -189,7 +204,9 @@ StableStepResult stable_step(const Exec &exec, const Atoms &atoms, Side &side,
   result.stats =
       side.solve(exec, pairs, arrays.npairs, ghosts ? nall : nlocal, mdt, usol, start, comm);
 
-  // 4. the pair forces and their virial
+  // 4. the pair forces and their virial; the last step's become the step before's
+  std::swap(arrays.fimpl, arrays.fimpl_before);
+  arrays.prior_forces = req.warm_start;
   Exec::assign(arrays.fimpl, 3 * static_cast<std::size_t>(nall), 0.0);
   const bool per_atom = req.virial_atom, virial = req.virial_global || per_atom;
   if (per_atom) Exec::assign(arrays.vimpl, 6 * static_cast<std::size_t>(nall), 0.0);
