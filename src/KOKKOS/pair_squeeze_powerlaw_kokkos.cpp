@@ -377,17 +377,14 @@ void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
   using Plain = PairSqueezePowerlawKernel<DeviceType, KIND, POW, CAP, NEIGHFLAG, NEWTON_PAIR, 0>;
   using Tally = PairSqueezePowerlawKernel<DeviceType, KIND, POW, CAP, NEIGHFLAG, NEWTON_PAIR, 1>;
   const int inum = list->inum;
+  // host threads take 64 atoms at a time, dynamically: the pairs inside gapcut, not the atoms,
+  // set a thread's work
+  using PairPolicy = Kokkos::RangePolicy<DeviceType, Kokkos::Schedule<Kokkos::Dynamic>>;
+  const Kokkos::ChunkSize chunk(64 / Plain::ATOMS);
   // per-thread copies exactly when LAMMPS's NeedDup asks for them (half/thread lists, CPU threads)
   const bool need_dup = std::is_same<typename NeedDup<NEIGHFLAG, DeviceType>::value,
                                      Kokkos::Experimental::ScatterDuplicated>::value;
-  // with copies one work item per thread, each walking the chunks (ThreadForces::next_chunk); else
-  // the chunks dynamically
-  using PairPolicy = Kokkos::RangePolicy<DeviceType, Kokkos::Schedule<Kokkos::Dynamic>>;
-  const int threads = thread_forces.token.size();
-  const PairPolicy policy = need_dup
-      ? PairPolicy(0, threads, Kokkos::ChunkSize(1))
-      : PairPolicy(0, Plain::items(inum), Kokkos::ChunkSize(Plain::CHUNK_ITEMS));
-  if (need_dup) prepare_thread_forces(Plain::chunks(inum));
+  if (need_dup) prepare_thread_forces();
   auto scatter_into = [&](auto &kernel) {
     using namespace Kokkos::Experimental;
     if (need_dup) {
@@ -409,19 +406,18 @@ void PairSqueezePowerlawKokkos<DeviceType>::launch(EV_FLOAT &ev)
     Tally kernel;
     fill_kernel(kernel);
     scatter_into(kernel);
-    Kokkos::parallel_reduce(policy, kernel, ev);
+    Kokkos::parallel_reduce(PairPolicy(0, Tally::items(inum), chunk), kernel, ev);
     contribute(kernel);
   } else {
     Plain kernel;
     fill_kernel(kernel);
     scatter_into(kernel);
-    Kokkos::parallel_for(policy, kernel);
+    Kokkos::parallel_for(PairPolicy(0, Plain::items(inum), chunk), kernel);
     contribute(kernel);
   }
 }
 
-template <class DeviceType>
-void PairSqueezePowerlawKokkos<DeviceType>::prepare_thread_forces(int chunks)
+template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::prepare_thread_forces()
 {
   static_assert(std::is_same<typename AT::t_f_array::array_layout, Kokkos::LayoutRight>::value,
                 "ThreadForces takes f as 3 values per atom");
@@ -433,41 +429,15 @@ void PairSqueezePowerlawKokkos<DeviceType>::prepare_thread_forces(int chunks)
   thread_forces.f = f.data();
   thread_forces.copies = d_thread_copies.data();
   thread_forces.stride = stride;
-  // the walk's claims (zero when made: below every stamp), its counter from the back, and each
-  // copy's lowest atom written (INT_MAX where a thread took no chunk)
-  if (d_thread_claims.extent(0) < static_cast<std::size_t>(chunks)) {
-    d_thread_claims = Kokkos::View<int *, DeviceType>("pair:squeeze:thread_claims", chunks);
-    thread_forces.stamp = 0;
-  }
-  if (thread_forces.stamp == INT_MAX) {
-    Kokkos::deep_copy(d_thread_claims, 0);
-    thread_forces.stamp = 0;
-  }
-  thread_forces.stamp++;
-  if (!d_thread_back.data())
-    d_thread_back = Kokkos::View<int, DeviceType>("pair:squeeze:thread_back");
-  const int copies = thread_forces.token.size() - 1;
-  if (d_thread_lowest.extent(0) != static_cast<std::size_t>(copies))
-    d_thread_lowest = Kokkos::View<int *, DeviceType>("pair:squeeze:thread_lowest", copies);
-  // host memory (NeedDup): plain stores, no deep_copy launch
-  *d_thread_back.data() = chunks;
-  for (int c = 0; c < copies; c++) d_thread_lowest.data()[c] = INT_MAX;
-  thread_forces.claims = d_thread_claims.data();
-  thread_forces.back = d_thread_back.data();
-  thread_forces.lowest = d_thread_lowest.data();
-  thread_forces.chunks = chunks;
 }
 
 template <class DeviceType> void PairSqueezePowerlawKokkos<DeviceType>::contribute_thread_forces()
 {
   const ThreadForces forces = thread_forces;
   const int copies = forces.token.size() - 1;
-  // every copy is zero below its lowest atom written (host memory: NeedDup)
-  int lowest = nall;
-  for (int c = 0; c < copies; c++) lowest = forces.lowest[c] < lowest ? forces.lowest[c] : lowest;
-  if (lowest >= nall) return;
+  if (copies == 0) return;
   Kokkos::parallel_for(
-      Kokkos::RangePolicy<DeviceType>(3 * lowest, 3 * nall), KOKKOS_LAMBDA(const int k) {
+      Kokkos::RangePolicy<DeviceType>(0, 3 * nall), KOKKOS_LAMBDA(const int k) {
         double sum = 0.0;
         for (int c = 0; c < copies; c++) {
           double &value = forces.copies[c * forces.stride + k];

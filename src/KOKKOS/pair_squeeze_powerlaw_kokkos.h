@@ -13,8 +13,7 @@
    copies (half/thread lists on OpenMP: ThreadForces below, which one thread writes into f
    itself), atomic (half/thread lists on GPUs) or plain (half lists, one thread), through a
    ScatterView in the last two; full lists (package kokkos neigh full, newton off) never write
-   to j. With per-thread copies the host threads take the atoms in chunks from both ends of the
-   list (ThreadForces::next_chunk); otherwise in dynamic chunks.
+   to j. Atoms go to the host threads in dynamic chunks.
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -41,7 +40,6 @@ PairStyle(squeeze/powerlaw/kk/host,PairSqueezePowerlawKokkos<LMPHostType>);
 
 #include <Kokkos_ScatterView.hpp>
 
-#include <climits>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -66,11 +64,6 @@ using SqueezeVirialScatter =
    contribute_thread_forces() adds to f and zeroes in the same pass. Against a duplicated
    ScatterView: one copy fewer to zero, read and add (none on one thread), and no zeroing pass.
    The copies are zero between steps.
-   The threads walk the list in chunks (next_chunk()): token 0 from the front, the others from the
-   back, each chunk claimed once, until they meet. The chunks still go to whichever thread is
-   free (on this 2-vCPU machine one runs the same work 20% slower than the other), but a copy
-   then holds only atoms from its lowest written index up (lowest[]: the back of the list, its
-   partners and the ghosts), and the pass adds only those: about half the atoms on two threads.
 ------------------------------------------------------------------------- */
 
 struct ThreadForces {
@@ -82,11 +75,6 @@ struct ThreadForces {
   double *copies = nullptr;    // token.size() - 1 copies, stride apart
   std::size_t stride = 0;      // 3 x f's extent
   Token token;
-  int *claims = nullptr;    // per chunk: the stamp of the launch that claimed it
-  int *back = nullptr;      // the next chunk from the back, plus one
-  int *lowest = nullptr;    // per copy: the lowest atom index written
-  int chunks = 0;
-  int stamp = 0;    // this launch's: never a claim's before it (claims start at 0, stamps at 1)
 
   // this thread's forces, 3 per atom (release(id) when done)
   KOKKOS_INLINE_FUNCTION double *acquire(int &id) const
@@ -94,34 +82,12 @@ struct ThreadForces {
     id = token.acquire();
     return id == 0 ? f : copies + (id - 1) * stride;
   }
-
-  KOKKOS_INLINE_FUNCTION bool claim(int chunk) const
-  {
-    return Kokkos::atomic_exchange(&claims[chunk], stamp) != stamp;
-  }
-
-  // The walk of the thread with token id: its next chunk after chunk c (-1: its first), -1
-  // when it is done. The front walker stops at a chunk claimed from the back, a back walker at
-  // one claimed from the front (or below 0): every chunk below the meeting point is the front's,
-  // every one above was handed out from the back. (No lambda per chunk: the kernel's FMA copy
-  // must inline the loop body.)
-  KOKKOS_INLINE_FUNCTION int next_chunk(int id, int c) const
-  {
-    if (id != 0) c = Kokkos::atomic_fetch_sub(back, 1);
-    c = c + (id == 0 ? 1 : -1);
-    return c >= 0 && c < chunks && claim(c) ? c : -1;
-  }
 };
 
-// ThreadForces' rows as a ScatterAccess is indexed, keeping the lowest atom written
+// ThreadForces' rows as a ScatterAccess is indexed
 struct ThreadForceAccess {
   double *base;
-  int lowest;
-  KOKKOS_INLINE_FUNCTION double &operator()(int i, int d)
-  {
-    lowest = i < lowest ? i : lowest;
-    return base[3 * i + d];
-  }
+  KOKKOS_INLINE_FUNCTION double &operator()(int i, int d) const { return base[3 * i + d]; }
 };
 
 template <class DeviceType>
@@ -259,11 +225,7 @@ struct PairSqueezePowerlawKernel {
   // loads of the views are paid per item, not per atom (where an atom has three partners, as in
   // a dilute suspension, they cost as much as the pairs); one per GPU thread
   static constexpr int ATOMS = HOST ? 16 : 1;
-  KOKKOS_INLINE_FUNCTION static int items(int inum) { return (inum + ATOMS - 1) / ATOMS; }
-  // host threads take 64 atoms at a time: the pairs inside gapcut, not the atoms, set a
-  // thread's work
-  static constexpr int CHUNK_ITEMS = HOST ? 64 / ATOMS : 1;
-  static int chunks(int inum) { return (items(inum) + CHUNK_ITEMS - 1) / CHUNK_ITEMS; }
+  static int items(int inum) { return (inum + ATOMS - 1) / ATOMS; }
 
   int fma_loop = 0;    // host: run pair_loop_fma() (squeeze_pair_loop.h, SQUEEZE_FMA_CLONE)
 
@@ -297,20 +259,12 @@ struct PairSqueezePowerlawKernel {
     item_forces(item, ev, a_f);
   }
 
-  // (the walk of one thread: item is its index in the launch, unused)
   KOKKOS_FORCEINLINE_FUNCTION
-  void item_into(const int, EV_FLOAT &ev, Dup) const
+  void item_into(const int item, EV_FLOAT &ev, Dup) const
   {
     int id;
-    ThreadForceAccess a_f{thread_f.acquire(id), INT_MAX};
-    const int last = items(inum);
-    for (int c = thread_f.next_chunk(id, -1); c >= 0; c = thread_f.next_chunk(id, c)) {
-      const int end = (c + 1) * CHUNK_ITEMS < last ? (c + 1) * CHUNK_ITEMS : last;
-      for (int item = c * CHUNK_ITEMS; item < end; item++) item_forces(item, ev, a_f);
-    }
-    // a minimum, not a store: a thread may run two walks under one token (the second finds
-    // every chunk claimed); the token makes this read and write its own
-    if (id > 0 && a_f.lowest < thread_f.lowest[id - 1]) thread_f.lowest[id - 1] = a_f.lowest;
+    ThreadForceAccess a_f{thread_f.acquire(id)};
+    item_forces(item, ev, a_f);
     thread_f.token.release(id);
   }
 
@@ -406,10 +360,8 @@ class PairSqueezePowerlawKokkos : public PairSqueezePowerlaw, public KokkosBase 
 
   // half lists on host threads (NeedDup): the copies of ThreadForces, kept from step to step
   Kokkos::View<double *, DeviceType> d_thread_copies;
-  Kokkos::View<int *, DeviceType> d_thread_claims, d_thread_lowest;
-  Kokkos::View<int, DeviceType> d_thread_back;
   ThreadForces thread_forces;
-  void prepare_thread_forces(int chunks);
+  void prepare_thread_forces();
 
   void take_atom_views();
   const double *device_table(const double *host_cells, std::size_t size);
