@@ -1,5 +1,6 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   squeeze-powerlaw: the one switch over the form of f(n, c) and the kind of x^n.
+   squeeze-powerlaw: the one switch over the form of f(n, c) and the kind of x^n (and, for the
+   force loops, whether vreg auto's cap is tested).
    SPDX-License-Identifier: GPL-2.0-or-later
 
    A loop over pairs is compiled for one form and one power (squeeze_core.h: FormKind, PowKind),
@@ -7,6 +8,7 @@
    and calls the loop's caller with them; every style dispatches through it and nowhere else.
    x^n is specialised (sqrt, identity, x sqrt x, or the per-n table for any other n) for the
    default form OCTAVE only: the paper forms and `exact` are for comparisons and take std::pow.
+   with_cap() does the same for the cap of vreg auto, which only the force loops test.
 ------------------------------------------------------------------------- */
 
 #ifndef SQUEEZE_DISPATCH_H

@@ -6,8 +6,8 @@
    loop over an atom's partners is squeeze::partner_forces() (squeeze_pair_loop.h), the CPU style's
    loop body: in blocks of partners on the host, one partner at a time on a GPU.
    What this file adds: device copies of the per-type-pair PairParams (k_params) and of the OCTAVE
-   tables they point to, and one functor templated on form x neighbour-list flavour x newton x
-   virial x scatter method, chosen once per compute().
+   tables they point to, and one functor templated on form x power x vreg-auto cap x
+   neighbour-list flavour x newton x virial x scatter method, chosen once per compute().
 
    Forces on j (half lists) are combined where pair_kokkos.h's NeedDup / AtomicDup say: per-thread
    copies (half/thread lists on OpenMP: ThreadForces below, which one thread writes into f
