@@ -98,14 +98,24 @@ SQUEEZE_FUNCTION double damper_potential(const DamperLaw &L, double V)
   return L.A * damper_pow(s, L.n) * s / (L.n + 1.0) + damper_offset(L);
 }
 
-// D(V) from F = damper_force(L, V), without a second power: |F| |V| / (n+1) + offset above vreg,
-// with one division (the solver's passes take it for every pair)
+// 1 / (n + 1), the flow indices of damper_pow as constants: a division's latency held up the
+// gradient's pass over the pairs (a fifth of its samples waited on it at n = 0.5)
+SQUEEZE_FUNCTION double damper_inv_n1(double n)
+{
+  if (n == 1.0) return 0.5;
+  if (n == 0.5) return 2.0 / 3.0;
+  if (n == 1.5) return 0.4;
+  return 1.0 / (n + 1.0);
+}
+
+// D(V) from F = damper_force(L, V), without a second power: |F| |V| / (n+1) + offset above vreg
+// (the solver's passes take it for every pair)
 SQUEEZE_FUNCTION double damper_potential_from_force(const DamperLaw &L, double V, double F)
 {
   const double s = std::fabs(V);
   if (s < L.vreg) return 0.5 * L.lin * s * s;
   const double offset_times_n1 = L.vreg > 0.0 ? 0.5 * (L.n - 1.0) * L.lin * L.vreg * L.vreg : 0.0;
-  return (std::fabs(F) * s + offset_times_n1) / (L.n + 1.0);
+  return (std::fabs(F) * s + offset_times_n1) * damper_inv_n1(L.n);
 }
 
 // F / V and dF/dV at V != 0 from F = damper_force(L, V), without a second power: the two slopes
