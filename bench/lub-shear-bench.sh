@@ -17,7 +17,9 @@
 # error against wall time). Prints figures; not a timed test. Issue 21's goals are printed last.
 #   bash bench/lub-shear-bench.sh [LMP] [ns]     (defaults: build/lmp, "0.5 1 1.5")
 # PLOT_ONLY=1 redraws the plot from doc/lub-shear-bench.csv. STRAIN="0.1 0.2" shortens the run (pre-shear and averaged strain) to try the script; NP=2 runs
-# every case on 2 MPI ranks, LMP_ARGS="-k on t 2 -sf kk" with the kk styles on 2 threads.
+# every case on 2 MPI ranks, LMP_ARGS="-k on t 2 -sf kk" with the kk styles on 2 threads,
+# NEWTON=off with newton off (no reverse exchanges: each CG iteration of the solve then sends
+# one ghost exchange, not two).
 # SPDX-License-Identifier: GPL-2.0-or-later
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,6 +39,8 @@ if [ "$np" != 1 ]; then
   csv=$root/build/lub-shear-bench/lub-shear-bench.np$np.csv
 fi
 [ -z "${LMP_ARGS:-}" ] || csv=$root/build/lub-shear-bench/lub-shear-bench.args.csv
+newton=${NEWTON:-on}
+[ "$newton" = on ] || csv=${csv%.csv}.newton-$newton.csv
 # the plot of doc/lub-shear-bench.csv: stress error against wall time (doc runs only)
 plot() {
   awk -F, 'NR > 1 { d = $8 + 0; d = (d < 0 ? -d : d); if (d < 1e-7) d = 1e-7
@@ -81,7 +85,7 @@ run() {    # tag n dt stable tol -> prints "wall stress stderr tau_min_min cg ov
   # shellcheck disable=SC2086
   "${launch[@]}" "$lmp" ${LMP_ARGS:-} -in "$deck/in.suspension-shear" -log log.$tag -screen none -echo none -var data pack.data \
     -var n "$n" -var rate 1 -var rho 0.04 -var smin "$smin" -var vreg_strain "$vreg" -var dt_strain "$dt" \
-    -var stable "$stable" -var stable_tol "$tol" -var skin $skin -var strain_pre $strain_pre -var strain_avg $strain_avg -var blocks 8 \
+    -var stable "$stable" -var stable_tol "$tol" -var skin $skin -var newton "$newton" -var strain_pre $strain_pre -var strain_avg $strain_avg -var blocks 8 \
     -var thermo_every 50 -var dumps 16 -var tag "$tag" > /dev/null
   process=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
   wall=$(awk '/^Loop time of/ { s += $4 } END { printf "%.2f", s }' log.$tag)
@@ -140,7 +144,7 @@ if [[ " $ns " == *" 1.5 "* ]]; then
   stiff="  n = 1.5, smin 0.001 (plain out of reach: tau_min $(awk -v t="$tau_x" 'BEGIN { printf "%.2g, dt = %.0f tau_min", t, 5e-4 / t }')): stable 5e-4, tol 1e-4: $w_x s, CG $cg_x per solve, $un_x unconverged"
 fi
 
-echo "lub-shear-bench: $(basename "$lmp"), 216 spheres, phi 0.40, rate 1, St 0.01, strain $strain_pre + $strain_avg, $np MPI rank(s)${LMP_ARGS:+ with $LMP_ARGS}, $(nproc --all) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "lub-shear-bench: $(basename "$lmp"), 216 spheres, phi 0.40, rate 1, St 0.01, strain $strain_pre + $strain_avg, $np MPI rank(s)${LMP_ARGS:+ with $LMP_ARGS}, newton $newton, $(nproc --all) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 printf "  %-4s %-9s %-22s %8s %8s %7s %6s %7s  %-18s %-8s %5s %8s\n" n tau_min "run (dt)" "tol" "wall [s]" "ratio" "step" "unconv" \
   "stress (diff)" "ref err" "CG" "overlap"
 printf "%s\n" "${summary[@]}"
