@@ -40,7 +40,7 @@ if [ "$np" != 1 ]; then
 fi
 [ -z "${LMP_ARGS:-}" ] || csv=$root/build/lub-shear-bench/lub-shear-bench.args.csv
 newton=${NEWTON:-on}
-[ "$newton" = on ] || csv=${csv%.csv}.newton-$newton.csv
+[ "$newton" = on ] || csv=$root/build/lub-shear-bench/$(basename "${csv%.csv}").newton-$newton.csv
 # the plot of doc/lub-shear-bench.csv: stress error against wall time (doc runs only)
 plot() {
   awk -F, 'NR > 1 { d = $8 + 0; d = (d < 0 ? -d : d); if (d < 1e-7) d = 1e-7
