@@ -679,6 +679,46 @@ TEST(NBodyStableEnergy, LubricationNeverRaisesTheKineticEnergy)
   }
 }
 
+TEST(NBodyStableTolerance, ForcesWithinTheToleranceOfTheExactStep)
+{
+  // stable_tol is the relative residual of the step's force balance: a solve stopped there gives
+  // lubrication forces within a small multiple of that fraction of the exact backward-Euler
+  // step's (the docs' advice of 1e-4 to 1e-3 for averaged quantities rests on this). One step at
+  // 100 tau from rest and from the quasi-static state of chain 7 and cluster 19, against
+  // stable_tol 1e-12.
+  for (int shape : {1, 2})
+    for (double n : {0.5, 1.0, 1.5})
+      for (int start = 0; start < 2; start++) {
+        auto s0 = make_shape(shape, 100.0, n);
+        const auto pairs = s0.close_pairs(0.2);
+        const auto qs = quasi_static(s0);
+        const double dt = 100.0 * tau_of(qs);
+        if (start == 1) s0 = qs;
+        for (double tol : {1e-4, 1e-3}) {
+          const std::string loose = "stable yes stable_tol " + std::to_string(tol);
+          const auto got = squeeze_test::run_nbody(s0, dt, 1, 1, pairs, loose);
+          const auto want =
+              squeeze_test::run_nbody(s0, dt, 1, 1, pairs, "stable yes stable_tol 1e-12");
+          ASSERT_FALSE(got.failed || want.failed) << got.what << want.what;
+          // in the residual's norm: over all spheres' components
+          double diff = 0.0, size = 0.0;
+          for (std::size_t k = 0; k < want.f.size(); k++) {
+            diff += (got.f[k] - want.f[k]) * (got.f[k] - want.f[k]);
+            size += (want.f[k] - s0.load[k]) * (want.f[k] - s0.load[k]);
+          }
+          diff = std::sqrt(diff);
+          size = std::sqrt(size);
+          std::printf("shape %d n = %.1f start %-12s stable_tol %g: |force difference| / "
+                      "|lubrication forces| %.2e\n",
+                      shape, n, start ? "quasi-static" : "rest", tol, diff / size);
+          // (measured: up to 1.4 tol, at n = 1.5, whose forces change by n times their speeds)
+          EXPECT_LE(diff, 2.0 * tol * size) << "shape " << shape << " n=" << n << " tol " << tol;
+          // the premise: at 1e-3 the solve stops short of the exact step (measured >= 0.21 tol)
+          if (tol == 1e-3) EXPECT_GE(diff, 0.1 * tol * size) << "shape " << shape << " n=" << n;
+        }
+      }
+}
+
 TEST(NBodyStableHeld, FrozenFloorStaysPut)
 {
   // a floor of 9 spheres with a sphere pushed onto each (no contact model: lubrication only, so
