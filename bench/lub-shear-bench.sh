@@ -5,7 +5,8 @@
 # started at rest), rate 1, density 0.04, Hooke kn 1e4 without damping, gapcut 0.25, strain
 # 1 + 2, one MPI rank, for n = 0.5, 1 and 1.5. Per n:
 #   stable    `stable yes` at dt = 5e-4 (5 steps per contact of the smallest pair) with
-#             stable_tol 1e-6 and 1e-4, and at dt = 1e-3 (2.5 steps) with stable_tol 1e-4
+#             stable_tol 1e-6 and 1e-4, and at dt = 1e-3 (2.5 steps) with stable_tol 1e-6, 1e-4
+#             and 1e-3
 #   plain     the plain mode at 0.5x the smallest tau_min the first stable run sampled (every 50
 #             steps)
 #   reference the plain mode at 0.2x that tau_min (the converged stress)
@@ -43,22 +44,30 @@ newton=${NEWTON:-on}
 [ "$newton" = on ] || csv=$root/build/lub-shear-bench/$(basename "${csv%.csv}").newton-$newton.csv
 # the plot of doc/lub-shear-bench.csv: stress error against wall time (doc runs only)
 plot() {
+  # per n: run, wall, |stress error|, reference error bar, point type (one per kind of run:
+  # plain, and each stable dt:tol, in the order of the CSV); runs.dat: the kinds' legend
   awk -F, 'NR > 1 { d = $8 + 0; d = (d < 0 ? -d : d); if (d < 1e-7) d = 1e-7
   run = $2 == "stable" ? "stable:" $3 ":" $12 : $2
-  print $1, run, $5, d, $7 / $6 > ("err_" $1 ".dat") }' "$csv"
+  if (!(run in pt) && run != "reference") { pt[run] = run == "plain" ? 7 : 4 + 2 * kinds++; print pt[run], run > "runs.dat" }
+  print $1, run, $5, d, $7 / $6, (run in pt ? pt[run] : 2) > ("err_" $1 ".dat") }' "$csv"
   [ "$csv" = "$root/doc/lub-shear-bench.csv" ] && command -v gnuplot > /dev/null || return 0
+  local legend
+  legend=$(awk '{ printf ", NaN w p pt %s ps 1.3 lc rgb \"black\" t \"%s\"", $1, $2 }' runs.dat)
   gnuplot <<GP
-set terminal pngcairo size 820,560 noenhanced
+set terminal pngcairo size 960,560 noenhanced
 set output "$root/doc/lub-shear-bench.png"
 set logscale xy
+set format y "%g"
 set grid
 set xlabel "wall time [s], one rank"
 set ylabel "|stress - reference| / reference (floor 1e-7)"
-set title "lubrication-dominated shear, 216 spheres: plain (0.5 tau_min) and stable yes (stable:dt:tol)"
-set key bottom left
-plot for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1/0 : \$4) w lp pt 7 t sprintf("n = %s (plain, stable)", n), \
-     for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? \$5 : 1/0) w p pt 2 t sprintf("n = %s: reference error bar", n), \
-     for [n in "$ns"] sprintf("err_%s.dat", n) u 3:(strcol(2) eq "reference" ? 1/0 : \$4):2 w labels offset 1.5,0.6 notitle
+set title "lubrication-dominated shear, 216 spheres: plain (0.5 tau_min), stable yes (stable:dt:tol)"
+set key outside right top spacing 1.2
+ns = "$ns"
+plot for [i = 1:words(ns)] sprintf("err_%s.dat", word(ns, i)) u 3:(strcol(2) eq "reference" ? 1/0 : \$4):6 w p pt variable ps 1.3 lc i notitle, \
+     for [i = 1:words(ns)] sprintf("err_%s.dat", word(ns, i)) u 3:(strcol(2) eq "reference" ? \$5 : 1/0) w p pt 2 ps 1.3 lc i notitle, \
+     for [i = 1:words(ns)] NaN w l lw 4 lc i t sprintf("n = %s", word(ns, i)), \
+     NaN w p pt 2 ps 1.3 lc rgb "black" t "reference error bar"$legend
 GP
 }
 if [ "${PLOT_ONLY:-0}" = 1 ]; then plot; exit 0; fi
@@ -70,7 +79,7 @@ rm -f log.*    # this run's logs only (the dangerous-build count below)
 settings() { case $1 in 0.5) echo "0.001 0.001";; 1) echo "0.001 0.1";; 1.5) echo "0.01 0.1";; esac; }
 
 # the stable runs: dt and stable_tol
-stable_runs=("5e-4 1e-6" "5e-4 1e-4" "1e-3 1e-4")
+stable_runs=("5e-4 1e-6" "5e-4 1e-4" "1e-3 1e-6" "1e-3 1e-4" "1e-3 1e-3")
 
 run() {    # tag n dt stable tol -> prints "wall stress stderr tau_min_min cg overlap unconverged process"
   local tag=$1 n=$2 dt=$3 stable=$4 tol=${5:-1e-6} smin vreg t0 wall process
@@ -163,11 +172,17 @@ awk -F, 'NR > 1 && $2 == "plain" { wp[$1] = $5 } NR > 1 && $2 == "reference" { b
     for (n in wp) printf "  n = %s: best ratio within 1%%: %s; within the error bar (+-%.1f%%): %s\n", n,
       best1[n] ? sprintf("%.1fx (dt %s)", best1[n], at1[n]) : "none", 100 * bar[n],
       bestb[n] ? sprintf("%.1fx (dt %s)", bestb[n], atb[n]) : "none" }' "$csv" | sort
-# what the tolerance moves: stable_tol 1e-4 against 1e-6 at the same dt
+# what the tolerance moves: each looser stable_tol against 1e-6 at the same dt
 awk -F, 'NR > 1 && $2 == "stable" { st[$1 " " $3 " " $12] = $6 }
-  END { for (k in st) { split(k, a, " "); if (a[3] != "1e-4" || !((a[1] " " a[2] " 1e-6") in st)) continue
+  END { for (k in st) { split(k, a, " "); if (a[3] == "1e-6" || !((a[1] " " a[2] " 1e-6") in st)) continue
       b = st[a[1] " " a[2] " 1e-6"]; d = (st[k] - b) / b
-      printf "  n = %s, dt %s: stable_tol 1e-4 moves the mean stress by %.1e of its value against 1e-6\n", a[1], a[2], d } }' "$csv" | sort
+      printf "  n = %s, dt %s: stable_tol %s moves the mean stress by %.1e of its value against 1e-6\n", a[1], a[2], a[3], d } }' "$csv" | sort
+# a step against a plain one, per n, at 50 to 100 tau_min (the goal's range), per tolerance
+awk -F, 'NR > 1 && $2 == "plain" { wp[$1] = $5; dp[$1] = $3 }
+  NR > 1 && $2 == "stable" && $4 >= 50 && $4 <= 100 { row[NR] = $1 " " $3 " " $4 " " $12 " " $5 }
+  END { for (k in row) { split(row[k], a, " ")
+      printf "  n = %s, dt %s (%.0f tau_min), stable_tol %s: a step costs %.1fx a plain one\n", a[1], a[2], a[3], a[4],
+        a[2] / dp[a[1]] * a[5] / wp[a[1]] } }' "$csv" | sort
 [ -z "$stiff" ] || echo "$stiff"
 echo "  goals (issue 21): ratio >= 10x for every n with the stable stress within 1% (or the error"
 echo "  bar); CG < 100 per solve (also for n = 1.5 with smin 0.001); a step at 50-100 tau_min at"
