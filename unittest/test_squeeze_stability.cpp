@@ -694,12 +694,13 @@ TEST(NBodyStableTolerance, ForcesWithinTheToleranceOfTheExactStep)
         const auto qs = quasi_static(s0);
         const double dt = 100.0 * tau_of(qs);
         if (start == 1) s0 = qs;
+        const auto want =
+            squeeze_test::run_nbody(s0, dt, 1, 1, pairs, "stable yes stable_tol 1e-12");
+        ASSERT_FALSE(want.failed) << want.what;
         for (double tol : {1e-4, 1e-3}) {
           const std::string loose = "stable yes stable_tol " + std::to_string(tol);
           const auto got = squeeze_test::run_nbody(s0, dt, 1, 1, pairs, loose);
-          const auto want =
-              squeeze_test::run_nbody(s0, dt, 1, 1, pairs, "stable yes stable_tol 1e-12");
-          ASSERT_FALSE(got.failed || want.failed) << got.what << want.what;
+          ASSERT_FALSE(got.failed) << got.what;
           // in the residual's norm: over all spheres' components
           double diff = 0.0, size = 0.0;
           for (std::size_t k = 0; k < want.f.size(); k++) {
